@@ -1,0 +1,10 @@
+//! handrig: a virtual test rig for underactuated robotic hands.
+//!
+//! The static grasp model of Kragten & Herder, "The ability of underactuated hands to grasp and
+//! hold objects", Mechanism and Machine Theory 45 (2010) 408-425 (`statics`), built from a
+//! scenario file (`scenario`) describing the hand (`hand`).
+
+pub mod hand;
+pub mod report;
+pub mod scenario;
+pub mod statics;

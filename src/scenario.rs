@@ -1,0 +1,446 @@
+//! The scenario file format (TOML) and its validation into a [`Scenario`].
+//!
+//! Units are in the key names (`_mm`, `_n`, `_deg`, `_mm_per_s`); unknown keys are rejected.
+//! Every problem found is reported with the file, line and column, the key, the value and the
+//! rule it breaks; validation collects all problems, not only the first.
+//!
+//! ```toml
+//! name = "two_phalanx"
+//! [hand]
+//! half_palm_width_mm = 30.0       # B
+//! thickness_mm = 8.5              # palm and phalanges (t, t_p)
+//! cable_tension_n = 22.0          # F_a
+//! phalanx_lengths_mm = [80.0, 80.0]
+//! pulley_radii_mm = [10.0, 5.0]   # r_1..r_N; R_j = r_j / r_1
+//! [object]
+//! radius_mm = 65.0
+//! [pull]
+//! directions_deg = [30.0, 60.0, 90.0]
+//! speed_mm_per_s = 1.76
+//! ```
+
+use crate::hand::{Hand, MAX_PHALANGES};
+use serde::Deserialize;
+use std::fmt;
+use std::ops::Range;
+use std::path::Path;
+use toml::Spanned;
+
+/// The built-in default scenario: the paper's two-phalanx hand (Table 2).
+pub const DEFAULT_SCENARIO: &str = include_str!("../scenarios/two_phalanx.toml");
+/// Name shown for the built-in scenario.
+pub const DEFAULT_SCENARIO_FILE: &str = "scenarios/two_phalanx.toml (built in)";
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Spanned<String>,
+    hand: RawHand,
+    object: RawObject,
+    pull: RawPull,
+    #[serde(default)]
+    analysis: RawAnalysis,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawHand {
+    half_palm_width_mm: Spanned<f64>,
+    thickness_mm: Spanned<f64>,
+    cable_tension_n: Spanned<f64>,
+    phalanx_lengths_mm: Spanned<Vec<Spanned<f64>>>,
+    pulley_radii_mm: Spanned<Vec<Spanned<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawObject {
+    radius_mm: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPull {
+    directions_deg: Spanned<Vec<Spanned<f64>>>,
+    speed_mm_per_s: Spanned<f64>,
+    max_travel_mm: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawAnalysis {
+    radius_step_mm: Option<Spanned<f64>>,
+    sample_step_mm: Option<Spanned<f64>>,
+    weakest_step_deg: Option<Spanned<f64>>,
+}
+
+/// What the static analysis uses besides the hand (section `[analysis]`, all optional).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnalysisSpec {
+    /// Grid step of the radius search (m); the paper's 1 mm by default.
+    pub radius_step_m: f64,
+    /// Sample step of the force-displacement curves (m); the paper's 1 mm by default.
+    pub sample_step_m: f64,
+    /// Grid step of the weakest-direction search (rad); 1° by default.
+    pub weakest_step_rad: f64,
+}
+
+/// The pull test (section `[pull]`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PullSpec {
+    /// Pull directions W from the palm surface (degrees, as in the file).
+    pub directions_deg: Vec<f64>,
+    /// Linear motor speed (m/s).
+    pub speed_m_per_s: f64,
+    /// Longest travel of the motor (m).
+    pub max_travel_m: f64,
+}
+
+/// A validated scenario, in SI units.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub name: String,
+    /// Where it came from (a path, or the built-in name).
+    pub file: String,
+    /// The file's text, verbatim (recorded with results).
+    pub text: String,
+    pub hand: Hand,
+    /// r_obj (m).
+    pub object_radius_m: f64,
+    pub pull: PullSpec,
+    pub analysis: AnalysisSpec,
+}
+
+/// One problem in a scenario file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Problem {
+    pub line: usize,
+    pub column: usize,
+    /// Dotted key, e.g. `hand.thickness_mm`.
+    pub key: String,
+    /// The offending value as written (empty when the key is missing).
+    pub value: String,
+    /// The rule broken.
+    pub rule: String,
+}
+
+/// A scenario that could not be read or is invalid.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    #[error("{file}: cannot read scenario: {source}")]
+    Io {
+        file: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("{}", render_problems(file, problems))]
+    Invalid { file: String, problems: Vec<Problem> },
+}
+
+impl ScenarioError {
+    /// The problems found (empty for I/O errors).
+    pub fn problems(&self) -> &[Problem] {
+        match self {
+            ScenarioError::Io { .. } => &[],
+            ScenarioError::Invalid { problems, .. } => problems,
+        }
+    }
+}
+
+fn render_problems(file: &str, problems: &[Problem]) -> String {
+    let mut s = String::new();
+    for (i, p) in problems.iter().enumerate() {
+        if i > 0 {
+            s.push('\n');
+        }
+        let value = if p.value.is_empty() {
+            String::new()
+        } else {
+            format!(" = {}", p.value)
+        };
+        s.push_str(&format!(
+            "{file}:{}:{}: `{}`{value}: {}",
+            p.line, p.column, p.key, p.rule
+        ));
+    }
+    s
+}
+
+impl fmt::Display for Problem {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}: `{}`: {}", self.line, self.column, self.key, self.rule)
+    }
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(src.len());
+    let before = &src[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// The dotted key written on the line holding `offset` (the table header before it, plus the
+/// key before `=`), for errors whose message does not name it.
+fn key_at(src: &str, offset: usize) -> String {
+    let offset = offset.min(src.len());
+    let line_start = src[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = src[offset..].find('\n').map_or(src.len(), |i| offset + i);
+    let line = &src[line_start..line_end];
+    let table = src[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && !l.starts_with("[["))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    let trimmed = line.trim();
+    if trimmed.starts_with('[') {
+        return trimmed
+            .trim_matches(|c| c == '[' || c == ']')
+            .trim()
+            .to_string();
+    }
+    let key = line.split('=').next().unwrap_or("").trim().to_string();
+    match table {
+        Some(t) if !key.is_empty() => format!("{t}.{key}"),
+        Some(t) => t,
+        None => key,
+    }
+}
+
+struct Checker<'a> {
+    src: &'a str,
+    problems: Vec<Problem>,
+}
+
+impl Checker<'_> {
+    fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
+        let (line, column) = line_col(self.src, span.start);
+        let value = self
+            .src
+            .get(span.clone())
+            .unwrap_or("")
+            .trim()
+            .to_string();
+        self.problems.push(Problem {
+            line,
+            column,
+            key: key.to_string(),
+            value,
+            rule: rule.into(),
+        });
+    }
+
+    /// A finite, strictly positive number.
+    fn positive(&mut self, v: &Spanned<f64>, key: &str) -> f64 {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            self.push(v.span(), key, "must be a finite number");
+        } else if x <= 0.0 {
+            self.push(v.span(), key, "must be greater than zero");
+        }
+        x
+    }
+
+    fn positive_list(&mut self, v: &Spanned<Vec<Spanned<f64>>>, key: &str) -> Vec<f64> {
+        if v.get_ref().is_empty() {
+            self.push(
+                v.span(),
+                key,
+                "must list at least one phalanx (N >= 1)",
+            );
+        }
+        v.get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, x)| self.positive(x, &format!("{key}[{i}]")))
+            .collect()
+    }
+}
+
+impl Scenario {
+    /// Read and validate a scenario file.
+    pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        Scenario::from_str_named(&text, &file)
+    }
+
+    /// The built-in default scenario (the paper's two-phalanx hand).
+    pub fn builtin_default() -> Scenario {
+        Scenario::from_str_named(DEFAULT_SCENARIO, DEFAULT_SCENARIO_FILE)
+            .expect("the built-in scenario is valid (tested)")
+    }
+
+    /// Parse and validate scenario text; `file` names it in errors.
+    pub fn from_str_named(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
+        let invalid = |problems| ScenarioError::Invalid {
+            file: file.to_string(),
+            problems,
+        };
+        let raw: RawScenario = match toml::from_str(text) {
+            Ok(r) => r,
+            Err(e) => {
+                let span = e.span().unwrap_or(0..0);
+                let (line, column) = line_col(text, span.start);
+                let msg = e.message().trim().to_string();
+                let key = match msg.split('`').nth(1) {
+                    Some(k) if msg.starts_with("missing field") => {
+                        let table = key_at(text, span.start);
+                        if table.is_empty() || table.contains('=') {
+                            k.to_string()
+                        } else {
+                            format!("{}.{k}", table.split('.').next().unwrap_or(""))
+                                .trim_start_matches('.')
+                                .to_string()
+                        }
+                    }
+                    _ => key_at(text, span.start),
+                };
+                let value = if msg.starts_with("missing field") {
+                    String::new()
+                } else {
+                    text.get(span).unwrap_or("").trim().chars().take(60).collect()
+                };
+                return Err(invalid(vec![Problem {
+                    line,
+                    column,
+                    key,
+                    value,
+                    rule: msg,
+                }]));
+            }
+        };
+        let mut ck = Checker {
+            src: text,
+            problems: Vec::new(),
+        };
+        let name = raw.name.get_ref().clone();
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
+        {
+            ck.push(
+                raw.name.span(),
+                "name",
+                "must be a non-empty file-name-safe word (letters, digits, _ - .)",
+            );
+        }
+        let h = &raw.hand;
+        let b = ck.positive(&h.half_palm_width_mm, "hand.half_palm_width_mm");
+        let t = ck.positive(&h.thickness_mm, "hand.thickness_mm");
+        let fa = ck.positive(&h.cable_tension_n, "hand.cable_tension_n");
+        let lengths = ck.positive_list(&h.phalanx_lengths_mm, "hand.phalanx_lengths_mm");
+        let radii = ck.positive_list(&h.pulley_radii_mm, "hand.pulley_radii_mm");
+        if lengths.len() > MAX_PHALANGES {
+            ck.push(
+                h.phalanx_lengths_mm.span(),
+                "hand.phalanx_lengths_mm",
+                format!(
+                    "has {} phalanges; at most {MAX_PHALANGES} are supported",
+                    lengths.len()
+                ),
+            );
+        }
+        if radii.len() != lengths.len() {
+            ck.push(
+                h.pulley_radii_mm.span(),
+                "hand.pulley_radii_mm",
+                format!(
+                    "must have one radius per phalanx: {} radii for {} phalanges in hand.phalanx_lengths_mm",
+                    radii.len(),
+                    lengths.len()
+                ),
+            );
+        }
+        let r = ck.positive(&raw.object.radius_mm, "object.radius_mm");
+        let finger: f64 = lengths.iter().sum();
+        let span = 2.0 * finger + 2.0 * b;
+        if r.is_finite() && finger.is_finite() && b.is_finite() && r > 0.0 && finger > 0.0 {
+            if std::f64::consts::PI * r > span {
+                ck.push(
+                    raw.object.radius_mm.span(),
+                    "object.radius_mm",
+                    format!(
+                        "the object is larger than the hand can span: half its circumference, π r = {:.1} mm, exceeds the span 2L + 2B = {:.1} mm (Eq. 1)",
+                        std::f64::consts::PI * r,
+                        span
+                    ),
+                );
+            }
+        }
+        let p = &raw.pull;
+        if p.directions_deg.get_ref().is_empty() {
+            ck.push(
+                p.directions_deg.span(),
+                "pull.directions_deg",
+                "must list at least one direction",
+            );
+        }
+        let mut dirs = Vec::new();
+        for (i, d) in p.directions_deg.get_ref().iter().enumerate() {
+            let w = *d.get_ref();
+            let key = format!("pull.directions_deg[{i}]");
+            if !w.is_finite() {
+                ck.push(d.span(), &key, "must be a finite number");
+            } else if w <= 0.0 || w >= 180.0 {
+                ck.push(
+                    d.span(),
+                    &key,
+                    "must lie strictly between 0 and 180 degrees (measured from the palm surface)",
+                );
+            }
+            dirs.push(w);
+        }
+        let speed = ck.positive(&p.speed_mm_per_s, "pull.speed_mm_per_s");
+        let max_travel = match &p.max_travel_mm {
+            Some(v) => ck.positive(v, "pull.max_travel_mm"),
+            None => 2.0 * finger,
+        };
+        let a = &raw.analysis;
+        let opt = |ck: &mut Checker, v: &Option<Spanned<f64>>, key: &str, default: f64| match v {
+            Some(v) => ck.positive(v, key),
+            None => default,
+        };
+        let radius_step = opt(&mut ck, &a.radius_step_mm, "analysis.radius_step_mm", 1.0);
+        let sample_step = opt(&mut ck, &a.sample_step_mm, "analysis.sample_step_mm", 1.0);
+        let weakest_step = opt(&mut ck, &a.weakest_step_deg, "analysis.weakest_step_deg", 1.0);
+        if let Some(v) = &a.weakest_step_deg {
+            if *v.get_ref() >= 90.0 {
+                ck.push(v.span(), "analysis.weakest_step_deg", "must be below 90 degrees");
+            }
+        }
+        if !ck.problems.is_empty() {
+            return Err(invalid(ck.problems));
+        }
+        let mm = 1e-3;
+        Ok(Scenario {
+            name,
+            file: file.to_string(),
+            text: text.to_string(),
+            hand: Hand {
+                half_palm_width_m: b * mm,
+                thickness_m: t * mm,
+                cable_tension_n: fa,
+                phalanx_lengths_m: lengths.iter().map(|l| l * mm).collect(),
+                pulley_radii_m: radii.iter().map(|r| r * mm).collect(),
+            },
+            object_radius_m: r * mm,
+            pull: PullSpec {
+                directions_deg: dirs,
+                speed_m_per_s: speed * mm,
+                max_travel_m: max_travel * mm,
+            },
+            analysis: AnalysisSpec {
+                radius_step_m: radius_step * mm,
+                sample_step_m: sample_step * mm,
+                weakest_step_rad: weakest_step.to_radians(),
+            },
+        })
+    }
+}

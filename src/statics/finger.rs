@@ -1,0 +1,501 @@
+//! One finger's equilibrium on an object at a fixed position (paper Eqs. 3-10).
+//!
+//! Conventions (the extracted text lost the signs; these are the ones that reproduce Table 3, see
+//! README "Conventions"):
+//! - the right finger is computed; its proximal joint is J_1 = (+B, 0);
+//! - θ_j are relative joint angles, flexion positive (counter-clockwise), θ = 0 straight along +x;
+//!   φ_j = θ_1 + … + θ_j, phalanx direction e_j = (cos φ_j, sin φ_j), contact-side normal
+//!   n_j = (−sin φ_j, cos φ_j);
+//! - loop closure (Eq. 3 with the sign of the object term corrected so that the disc sits on the
+//!   contact side): C = J_j + p_j e_j + (t + ε_j + r) n_j;
+//! - a free phalanx's gap ε_j is the signed distance of C from the phalanx's infinite line minus
+//!   (r + t);
+//! - contact forces (Eq. 6, general form; Eqs. 24-26 for N = 3):
+//!   T_a R_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k), solved from the distal phalanx inwards;
+//!   a free joint k has no contact force and this sum must balance T_a R_k by itself.
+//!
+//! The finger is the constrained maximiser of Σ R_j θ_j (the cable potential V = −T_a Σ R_j θ_j),
+//! and the contact forces are its KKT multipliers; the resultant on the object is F_c = −∇V.
+
+use super::roots::brent;
+use crate::hand::{Hand, MAX_PHALANGES};
+use nalgebra::{DMatrix, DVector, Vector2};
+
+/// A 2D vector in metres or newtons.
+pub type Vec2 = Vector2<f64>;
+
+/// Which phalanges of one finger touch the object (bit j for phalanx j + 1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ContactSet(pub u32);
+
+impl ContactSet {
+    /// Whether phalanx `j` (0-based) touches.
+    pub fn contains(self, j: usize) -> bool {
+        self.0 & (1 << j) != 0
+    }
+
+    /// Number of touching phalanges.
+    pub fn count(self) -> usize {
+        self.0.count_ones() as usize
+    }
+
+    /// The 1-based numbers of the touching phalanges, as in the paper ("12" for both of a
+    /// two-phalanx finger; comma separated when N ≥ 10).
+    pub fn label(self, n: usize) -> String {
+        let parts: Vec<String> = (0..n)
+            .filter(|&j| self.contains(j))
+            .map(|j| (j + 1).to_string())
+            .collect();
+        if n >= 10 {
+            parts.join(",")
+        } else {
+            parts.concat()
+        }
+    }
+}
+
+/// A solved finger: angles, contact positions, gaps and forces (right-finger frame, SI units).
+#[derive(Clone, Copy, Debug)]
+pub struct FingerConfig {
+    /// Number of phalanges N.
+    pub n: usize,
+    /// The touching phalanges.
+    pub set: ContactSet,
+    /// θ_j, relative joint angles (rad), flexion positive.
+    pub theta: [f64; MAX_PHALANGES],
+    /// φ_j = θ_1 + … + θ_j (rad).
+    pub phi: [f64; MAX_PHALANGES],
+    /// p_j: position of the contact along phalanx j from its joint (m). For a free phalanx: the
+    /// foot of the perpendicular from the object centre.
+    pub p: [f64; MAX_PHALANGES],
+    /// F_ph,j: normal contact force of phalanx j on the object (N); zero for free phalanges.
+    pub force: [f64; MAX_PHALANGES],
+    /// ε_j: gap between a free phalanx and the object (m); zero for touching ones.
+    pub gap: [f64; MAX_PHALANGES],
+    /// Joint positions J_1..J_N, then the fingertip (centre line) (m).
+    pub joints: [Vec2; MAX_PHALANGES + 1],
+    /// Largest torque residual at the free joints, relative to T_a.
+    pub residual: f64,
+}
+
+impl FingerConfig {
+    fn empty(n: usize, set: ContactSet) -> Self {
+        FingerConfig {
+            n,
+            set,
+            theta: [0.0; MAX_PHALANGES],
+            phi: [0.0; MAX_PHALANGES],
+            p: [0.0; MAX_PHALANGES],
+            force: [0.0; MAX_PHALANGES],
+            gap: [0.0; MAX_PHALANGES],
+            joints: [Vec2::zeros(); MAX_PHALANGES + 1],
+            residual: 0.0,
+        }
+    }
+
+    /// e_j, the direction of phalanx j.
+    pub fn dir(&self, j: usize) -> Vec2 {
+        Vec2::new(self.phi[j].cos(), self.phi[j].sin())
+    }
+
+    /// n_j, the contact-side normal of phalanx j.
+    pub fn normal(&self, j: usize) -> Vec2 {
+        Vec2::new(-self.phi[j].sin(), self.phi[j].cos())
+    }
+
+    /// Resultant of this finger's contact forces on the object, Σ F_j n_j (Eq. 11, one finger).
+    pub fn force_on_object(&self) -> Vec2 {
+        (0..self.n)
+            .filter(|&j| self.set.contains(j))
+            .map(|j| self.normal(j) * self.force[j])
+            .fold(Vec2::zeros(), |a, b| a + b)
+    }
+
+    /// The contact point of phalanx j on its contact surface, J_j + p_j e_j + t n_j (m).
+    pub fn contact_point(&self, j: usize, thickness: f64) -> Vec2 {
+        self.joints[j] + self.dir(j) * self.p[j] + self.normal(j) * thickness
+    }
+
+    /// Σ_j R_j θ_j: how far the cable has closed the finger (rad); V = −T_a times this.
+    pub fn closure(&self, ratios: &[f64]) -> f64 {
+        (0..self.n).map(|j| ratios[j] * self.theta[j]).sum()
+    }
+
+    /// Centre-line fingertip (m).
+    pub fn tip(&self) -> Vec2 {
+        self.joints[self.n]
+    }
+}
+
+/// How to choose among several feasible finger configurations.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Policy {
+    /// Follow a path: keep the hint's contact set while it stays feasible, otherwise take the
+    /// feasible configuration closest to the hint's angles.
+    Continue,
+    /// Take the most closed configuration (lowest cable potential).
+    MostClosed,
+}
+
+/// Why a finger has no equilibrium on the object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NoFingerEquilibrium {
+    /// No contact set gives positive forces, contacts on the phalanges, positive gaps and the
+    /// fingertip above the palm (Eqs. 7-10, 15). `best_margin` is the least-violated constraint
+    /// (relative) among the candidates, or −∞ when no candidate was geometrically possible.
+    NoFeasibleContactSet { best_margin: f64 },
+}
+
+/// Tolerance on the relative feasibility margins (Eqs. 7-10, 15).
+pub const FEASIBILITY_TOL: f64 = 1e-10;
+
+/// The finger equilibrium solver for one hand and one object radius.
+#[derive(Clone, Debug)]
+pub struct FingerSolver {
+    n: usize,
+    b: f64,
+    t: f64,
+    h: f64,
+    lengths: [f64; MAX_PHALANGES],
+    ratios: [f64; MAX_PHALANGES],
+    ta: f64,
+    total_length: f64,
+    force_scale: f64,
+}
+
+impl FingerSolver {
+    /// A solver for `hand` holding an object of radius `radius_m`.
+    pub fn new(hand: &Hand, radius_m: f64) -> Self {
+        let n = hand.phalanges();
+        let mut lengths = [0.0; MAX_PHALANGES];
+        let mut ratios = [0.0; MAX_PHALANGES];
+        for j in 0..n {
+            lengths[j] = hand.phalanx_lengths_m[j];
+            ratios[j] = hand.ratio(j);
+        }
+        FingerSolver {
+            n,
+            b: hand.half_palm_width_m,
+            t: hand.thickness_m,
+            h: hand.thickness_m + radius_m,
+            lengths,
+            ratios,
+            ta: hand.actuation_torque_nm(),
+            total_length: hand.finger_length_m(),
+            force_scale: hand.force_scale_n(),
+        }
+    }
+
+    /// R_j for j = 0..N.
+    pub fn ratios(&self) -> &[f64] {
+        &self.ratios[..self.n]
+    }
+
+    /// t + r_obj (m).
+    pub fn reach_offset(&self) -> f64 {
+        self.h
+    }
+
+    /// The finger's configuration for contact set `set`, with the free phalanges' angles given by
+    /// `theta` (entries of touching phalanges are ignored). Torque residuals at the free joints are
+    /// returned in `res`. `None` when a touching phalanx cannot reach the object tangentially
+    /// (|C − J_j| ≤ r + t).
+    fn eval(
+        &self,
+        c: Vec2,
+        set: ContactSet,
+        theta: &[f64; MAX_PHALANGES],
+        res: &mut [f64; MAX_PHALANGES],
+    ) -> Option<FingerConfig> {
+        let n = self.n;
+        let h = self.h;
+        let mut cfg = FingerConfig::empty(n, set);
+        let mut joint = Vec2::new(self.b, 0.0);
+        let mut phi_prev = 0.0;
+        for k in 0..n {
+            cfg.joints[k] = joint;
+            let d = c - joint;
+            let phi = if set.contains(k) {
+                // Eq. 3 for a touching phalanx (ε = 0): d = p e + (t + r) n, so
+                // p = sqrt(|d|² − (t + r)²) and φ = atan2(d) − atan2(t + r, p).
+                let p2 = d.norm_squared() - h * h;
+                if p2 <= 0.0 {
+                    return None;
+                }
+                let p = p2.sqrt();
+                let phi_abs = d.y.atan2(d.x) - h.atan2(p);
+                let th = wrap_angle(phi_abs - phi_prev);
+                cfg.theta[k] = th;
+                cfg.p[k] = p;
+                phi_prev + th
+            } else {
+                cfg.theta[k] = theta[k];
+                let phi = phi_prev + theta[k];
+                let (s, co) = phi.sin_cos();
+                cfg.p[k] = co * d.x + s * d.y;
+                // ε_j by rearranging Eq. 3: distance from the infinite line, minus (r + t).
+                cfg.gap[k] = -s * d.x + co * d.y - h;
+                phi
+            };
+            cfg.phi[k] = phi;
+            joint += Vec2::new(phi.cos(), phi.sin()) * self.lengths[k];
+            phi_prev = phi;
+        }
+        cfg.joints[n] = joint;
+        // Eq. 6 from the distal phalanx inwards: T_a R_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k).
+        let mut worst: f64 = 0.0;
+        for k in (0..n).rev() {
+            let jk = cfg.joints[k];
+            let mut moment = 0.0;
+            for j in (k + 1)..n {
+                if set.contains(j) {
+                    moment += cfg.force[j] * cfg.dir(j).dot(&(c - jk));
+                }
+            }
+            if set.contains(k) {
+                cfg.force[k] = (self.ta * self.ratios[k] - moment) / cfg.p[k];
+                res[k] = 0.0;
+            } else {
+                res[k] = self.ratios[k] - moment / self.ta;
+                worst = worst.max(res[k].abs());
+            }
+        }
+        cfg.residual = worst;
+        Some(cfg)
+    }
+
+    /// Solve the free joints' torque balance for contact set `set` by damped Newton from `seed`
+    /// (angles of all phalanges; those of touching ones are ignored). No feasibility check.
+    pub fn solve_set(
+        &self,
+        c: Vec2,
+        set: ContactSet,
+        seed: &[f64; MAX_PHALANGES],
+    ) -> Option<FingerConfig> {
+        let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
+        let mut res = [0.0; MAX_PHALANGES];
+        let mut x = *seed;
+        let mut cfg = self.eval(c, set, &x, &mut res)?;
+        let m = free.len();
+        if m == 0 {
+            return Some(cfg);
+        }
+        let norm = |r: &[f64; MAX_PHALANGES]| free.iter().map(|&j| r[j] * r[j]).sum::<f64>();
+        let mut f0 = norm(&res);
+        for _ in 0..60 {
+            if cfg.residual < 1e-13 {
+                return Some(cfg);
+            }
+            // Numerical Jacobian of the free-joint residuals.
+            let delta = 1e-7;
+            let mut jac = DMatrix::<f64>::zeros(m, m);
+            let mut r1 = [0.0; MAX_PHALANGES];
+            for (q, &jq) in free.iter().enumerate() {
+                let mut xp = x;
+                xp[jq] += delta;
+                let (sgn, ok) = match self.eval(c, set, &xp, &mut r1) {
+                    Some(_) => (1.0, true),
+                    None => {
+                        xp[jq] = x[jq] - delta;
+                        (-1.0, self.eval(c, set, &xp, &mut r1).is_some())
+                    }
+                };
+                if !ok {
+                    return None;
+                }
+                for (i, &ji) in free.iter().enumerate() {
+                    jac[(i, q)] = sgn * (r1[ji] - res[ji]) / delta;
+                }
+            }
+            let rhs = DVector::from_iterator(m, free.iter().map(|&j| -res[j]));
+            let dx = jac.lu().solve(&rhs)?;
+            let step_max = dx.amax();
+            let scale = if step_max > 0.5 { 0.5 / step_max } else { 1.0 };
+            let mut alpha = scale;
+            let mut accepted = false;
+            while alpha > 1e-6 {
+                let mut xt = x;
+                for (i, &ji) in free.iter().enumerate() {
+                    xt[ji] = x[ji] + alpha * dx[i];
+                }
+                if let Some(ct) = self.eval(c, set, &xt, &mut r1) {
+                    let ft = norm(&r1);
+                    if ft < f0 {
+                        x = xt;
+                        cfg = ct;
+                        res = r1;
+                        f0 = ft;
+                        accepted = true;
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                return if cfg.residual < 1e-10 {
+                    Some(cfg)
+                } else {
+                    None
+                };
+            }
+        }
+        (cfg.residual < 1e-10).then_some(cfg)
+    }
+
+    /// All solutions of contact set `set` found without a starting guess: a scan plus Brent for
+    /// one free joint, Newton from a grid of seeds for more.
+    fn cold_solutions(&self, c: Vec2, set: ContactSet, out: &mut Vec<FingerConfig>) {
+        let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
+        let mut res = [0.0; MAX_PHALANGES];
+        let mut theta = [0.0; MAX_PHALANGES];
+        match free.len() {
+            0 => {
+                if let Some(cfg) = self.eval(c, set, &theta, &mut res) {
+                    out.push(cfg);
+                }
+            }
+            1 => {
+                let k = free[0];
+                let steps = 72;
+                let lo = -std::f64::consts::PI * 0.98;
+                let hi = std::f64::consts::PI * 0.98;
+                let mut prev: Option<(f64, f64)> = None;
+                for i in 0..=steps {
+                    let th = lo + (hi - lo) * i as f64 / steps as f64;
+                    theta[k] = th;
+                    let cur = self.eval(c, set, &theta, &mut res).map(|_| (th, res[k]));
+                    if let (Some((a, fa)), Some((b, fb))) = (prev, cur) {
+                        if fa.signum() != fb.signum() {
+                            let mut th2 = theta;
+                            let mut r2 = [0.0; MAX_PHALANGES];
+                            let f = |x: f64| {
+                                th2[k] = x;
+                                self.eval(c, set, &th2, &mut r2).map(|_| r2[k])
+                            };
+                            if let Some(root) = brent(f, a, b, fa, fb, 1e-15) {
+                                theta[k] = root;
+                                if let Some(cfg) = self.solve_set(c, set, &theta) {
+                                    out.push(cfg);
+                                }
+                            }
+                        }
+                    }
+                    prev = cur;
+                }
+            }
+            m => {
+                let per = ((300f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 12);
+                let total = per.pow(m as u32);
+                let lo = -std::f64::consts::PI * 0.9;
+                let hi = std::f64::consts::PI * 0.9;
+                for idx in 0..total {
+                    let mut rem = idx;
+                    for &k in &free {
+                        let i = rem % per;
+                        rem /= per;
+                        theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
+                    }
+                    if let Some(cfg) = self.solve_set(c, set, &theta) {
+                        let dup = out.iter().any(|o| {
+                            o.set == set && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
+                        });
+                        if !dup {
+                            out.push(cfg);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// The least relative margin of the feasibility conditions: F_j > 0 (Eq. 7) and 0 < p_j < l_j
+    /// (Eq. 8) for touching phalanges, ε_j > 0 (Eq. 10) for free ones, and the centre-line
+    /// fingertip above y = 0 (Eq. 15). Positive means feasible.
+    pub fn margin(&self, cfg: &FingerConfig) -> f64 {
+        let mut m = cfg.tip().y / self.total_length;
+        for j in 0..self.n {
+            if cfg.set.contains(j) {
+                m = m
+                    .min(cfg.force[j] / self.force_scale)
+                    .min(cfg.p[j] / self.lengths[j])
+                    .min((self.lengths[j] - cfg.p[j]) / self.lengths[j]);
+            } else {
+                m = m.min(cfg.gap[j] / self.total_length);
+            }
+        }
+        m
+    }
+
+    fn feasible(&self, cfg: &FingerConfig) -> bool {
+        cfg.residual < 1e-9 && self.margin(cfg) >= -FEASIBILITY_TOL
+    }
+
+    /// Every contact set that can be an equilibrium: those in which the distal phalanx touches
+    /// (without springs or stops R_N T_a is otherwise unbalanced).
+    fn contact_sets(&self) -> impl Iterator<Item = ContactSet> {
+        let n = self.n;
+        let distal = 1u32 << (n - 1);
+        (0..distal).rev().map(move |rest| ContactSet(distal | rest))
+    }
+
+    /// The finger's equilibrium on an object centred at `c` (right-finger frame).
+    pub fn solve(
+        &self,
+        c: Vec2,
+        hint: Option<&FingerConfig>,
+        policy: Policy,
+    ) -> Result<FingerConfig, NoFingerEquilibrium> {
+        if let (Policy::Continue, Some(h)) = (policy, hint) {
+            if let Some(cfg) = self.solve_set(c, h.set, &h.theta) {
+                if self.feasible(&cfg) {
+                    return Ok(cfg);
+                }
+            }
+        }
+        let mut candidates: Vec<FingerConfig> = Vec::new();
+        if let Some(h) = hint {
+            for set in self.contact_sets() {
+                if let Some(cfg) = self.solve_set(c, set, &h.theta) {
+                    candidates.push(cfg);
+                }
+            }
+        }
+        if !candidates.iter().any(|c| self.feasible(c)) {
+            for set in self.contact_sets() {
+                self.cold_solutions(c, set, &mut candidates);
+            }
+        }
+        let mut best: Option<(f64, FingerConfig)> = None;
+        let mut best_margin = f64::NEG_INFINITY;
+        for cfg in candidates {
+            let margin = self.margin(&cfg);
+            best_margin = best_margin.max(margin);
+            if !self.feasible(&cfg) {
+                continue;
+            }
+            let score = match (policy, hint) {
+                (Policy::Continue, Some(h)) => {
+                    -(0..self.n).map(|j| (cfg.theta[j] - h.theta[j]).abs()).sum::<f64>()
+                }
+                _ => cfg.closure(self.ratios()),
+            };
+            if best.as_ref().is_none_or(|(s, _)| score > *s) {
+                best = Some((score, cfg));
+            }
+        }
+        best.map(|(_, c)| c)
+            .ok_or(NoFingerEquilibrium::NoFeasibleContactSet { best_margin })
+    }
+}
+
+/// Wrap an angle into (−π, π].
+fn wrap_angle(a: f64) -> f64 {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut x = a % two_pi;
+    if x > std::f64::consts::PI {
+        x -= two_pi;
+    } else if x <= -std::f64::consts::PI {
+        x += two_pi;
+    }
+    x
+}

@@ -1,0 +1,192 @@
+//! The paper's static grasp model (sections 4-5, Eqs. 1-26): finger equilibrium on a fixed object,
+//! the resultant force and work field, grasp equilibrium and stability, the ability to grasp, the
+//! force-displacement curves and the ability to hold.
+
+pub mod finger;
+pub mod grasp;
+pub mod hold;
+pub mod roots;
+
+pub use finger::{ContactSet, FingerConfig, FingerSolver, NoFingerEquilibrium, Policy, Vec2};
+
+use crate::hand::Hand;
+
+/// Left or right finger.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Left,
+    Right,
+}
+
+/// Why the hand has no equilibrium with the object at a position.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum NoEquilibrium {
+    /// The object would overlap the palm: Y < r + t_p (Eq. 14).
+    BelowPalm { y_m: f64, palm_m: f64 },
+    /// One finger has no feasible configuration (Eqs. 7-10, 15).
+    Finger {
+        side: Side,
+        reason: NoFingerEquilibrium,
+    },
+}
+
+impl std::fmt::Display for NoEquilibrium {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            NoEquilibrium::BelowPalm { y_m, palm_m } => write!(
+                f,
+                "object centre Y = {:.3} mm is below the palm limit r + t_p = {:.3} mm",
+                y_m * 1e3,
+                palm_m * 1e3
+            ),
+            NoEquilibrium::Finger { side, reason } => match reason {
+                NoFingerEquilibrium::NoFeasibleContactSet { best_margin } => write!(
+                    f,
+                    "the {side:?} finger has no feasible contact set (least violated constraint margin {best_margin:.3e})"
+                ),
+            },
+        }
+    }
+}
+
+/// Both fingers in equilibrium on the object at `position` (SI units, global frame).
+#[derive(Clone, Copy, Debug)]
+pub struct HandState {
+    /// Object centre (X_obj, Y_obj) (m).
+    pub position: Vec2,
+    /// The right finger, in the global frame.
+    pub right: FingerConfig,
+    /// The left finger, computed in the mirrored (right-finger) frame: its x coordinates are
+    /// negated with respect to the global frame (Eq. 4).
+    pub left: FingerConfig,
+    /// F_c, the resultant of all contact forces on the object (Eq. 11) (N).
+    pub force: Vec2,
+}
+
+impl HandState {
+    /// The touching phalanges, e.g. "L12/R12".
+    pub fn contacts_label(&self) -> String {
+        format!(
+            "L{}/R{}",
+            self.left.set.label(self.left.n),
+            self.right.set.label(self.right.n)
+        )
+    }
+
+    /// The finger on `side` (in its own right-finger frame).
+    pub fn finger(&self, side: Side) -> &FingerConfig {
+        match side {
+            Side::Left => &self.left,
+            Side::Right => &self.right,
+        }
+    }
+
+    /// Whether both fingers have the same contact sets as `other`.
+    pub fn same_contacts(&self, other: &HandState) -> bool {
+        self.left.set == other.left.set && self.right.set == other.right.set
+    }
+}
+
+/// Mirror a point or force in x = 0 (Eq. 4 with i = 1).
+pub fn mirror(v: Vec2) -> Vec2 {
+    Vec2::new(-v.x, v.y)
+}
+
+/// The static model of one hand holding one cylindrical object.
+#[derive(Clone, Debug)]
+pub struct StaticModel {
+    hand: Hand,
+    radius_m: f64,
+    finger: FingerSolver,
+}
+
+impl StaticModel {
+    /// The model of `hand` with an object of radius `radius_m`.
+    pub fn new(hand: &Hand, radius_m: f64) -> Self {
+        StaticModel {
+            hand: hand.clone(),
+            radius_m,
+            finger: FingerSolver::new(hand, radius_m),
+        }
+    }
+
+    /// The hand.
+    pub fn hand(&self) -> &Hand {
+        &self.hand
+    }
+
+    /// The object radius r_obj (m).
+    pub fn radius_m(&self) -> f64 {
+        self.radius_m
+    }
+
+    /// The finger solver (right-finger frame).
+    pub fn finger(&self) -> &FingerSolver {
+        &self.finger
+    }
+
+    /// Y of the object centre when it rests on the palm, r_obj + t_p (Eq. 16) (m).
+    pub fn palm_height_m(&self) -> f64 {
+        self.radius_m + self.hand.thickness_m
+    }
+
+    /// Highest Y on the symmetry axis at which a finger can still touch the object: straight
+    /// fingers with the contact at the tip, sqrt(L² + (r + t)² − B²) (m).
+    pub fn reach_height_m(&self) -> f64 {
+        let l = self.hand.finger_length_m();
+        let h = self.finger.reach_offset();
+        let b = self.hand.half_palm_width_m;
+        (l * l + h * h - b * b).max(0.0).sqrt()
+    }
+
+    /// Both fingers on the object at `position`: Eqs. 3-11.
+    pub fn solve(
+        &self,
+        position: Vec2,
+        hint: Option<&HandState>,
+        policy: Policy,
+    ) -> Result<HandState, NoEquilibrium> {
+        let palm = self.palm_height_m();
+        if position.y < palm - 1e-9 * self.hand.finger_length_m() {
+            return Err(NoEquilibrium::BelowPalm {
+                y_m: position.y,
+                palm_m: palm,
+            });
+        }
+        let right = self
+            .finger
+            .solve(position, hint.map(|h| &h.right), policy)
+            .map_err(|reason| NoEquilibrium::Finger {
+                side: Side::Right,
+                reason,
+            })?;
+        let left = self
+            .finger
+            .solve(mirror(position), hint.map(|h| &h.left), policy)
+            .map_err(|reason| NoEquilibrium::Finger {
+                side: Side::Left,
+                reason,
+            })?;
+        // Eq. 11: F_c = Σ_i A Σ_j F_ij n_ij.
+        let force = right.force_on_object() + mirror(left.force_on_object());
+        Ok(HandState {
+            position,
+            right,
+            left,
+            force,
+        })
+    }
+
+    /// The cable potential V = −T_a Σ_i Σ_j R_j θ_ij of a state (J). Eq. 12: the work needed to
+    /// move the object from A to B is V_B − V_A = T_a Σ R_j (θ_jA − θ_jB).
+    pub fn potential_j(&self, state: &HandState) -> f64 {
+        let r = self.finger.ratios();
+        -self.hand.actuation_torque_nm() * (state.right.closure(r) + state.left.closure(r))
+    }
+
+    /// The work (Eq. 12) needed to move the object from `from` to `to` (J).
+    pub fn work_j(&self, from: &HandState, to: &HandState) -> f64 {
+        self.potential_j(to) - self.potential_j(from)
+    }
+}
