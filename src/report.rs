@@ -109,9 +109,14 @@ fn mm(x: f64) -> f64 {
     x * 1e3
 }
 
+/// Round away the last bits of binary noise (e.g. 12.000000000000004 mm) in reported grid values.
+fn tidy(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
 fn curve_json(c: &HoldCurve) -> Value {
     json!({
-        "angle_deg": c.angle_rad.to_degrees(),
+        "angle_deg": tidy(c.angle_rad.to_degrees()),
         "f_h_n": c.f_h_sampled_n,
         "f_h_refined_n": c.f_h_refined_n,
         "u_peak_mm": mm(c.u_peak_refined_m),
@@ -155,8 +160,8 @@ impl StaticAnalysis {
         let mut grasp = json!({
             "radius_mm": mm(self.scenario.object_radius_m),
             "equilibrium": equilibrium,
-            "r_min_mm": self.radii.r_min_m.map(mm),
-            "r_max_mm": self.radii.r_max_m.map(mm),
+            "r_min_mm": self.radii.r_min_m.map(|r| tidy(mm(r))),
+            "r_max_mm": self.radii.r_max_m.map(|r| tidy(mm(r))),
             "q_grasp": self.radii.q_grasp,
             "span_mm": mm(hand.span_m()),
         });
@@ -173,10 +178,10 @@ impl StaticAnalysis {
                 });
                 if let Some(w) = &self.weakest {
                     v["weakest"] = json!({
-                        "angle_deg": w.angle_rad.to_degrees(),
+                        "angle_deg": tidy(w.angle_rad.to_degrees()),
                         "f_h_refined_n": w.f_h_refined_n,
                         "q_hold": w.q_hold,
-                        "grid": w.grid.iter().map(|(a, f)| json!([a.to_degrees(), f])).collect::<Vec<_>>(),
+                        "grid": w.grid.iter().map(|(a, f)| json!([tidy(a.to_degrees()), f])).collect::<Vec<_>>(),
                     });
                 }
                 v

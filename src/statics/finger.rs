@@ -19,7 +19,7 @@
 
 use super::roots::brent;
 use crate::hand::{Hand, MAX_PHALANGES};
-use nalgebra::{DMatrix, DVector, Vector2};
+use nalgebra::Vector2;
 
 /// A 2D vector in metres or newtons.
 pub type Vec2 = Vector2<f64>;
@@ -154,7 +154,6 @@ pub const FEASIBILITY_TOL: f64 = 1e-10;
 pub struct FingerSolver {
     n: usize,
     b: f64,
-    t: f64,
     h: f64,
     lengths: [f64; MAX_PHALANGES],
     ratios: [f64; MAX_PHALANGES],
@@ -176,7 +175,6 @@ impl FingerSolver {
         FingerSolver {
             n,
             b: hand.half_palm_width_m,
-            t: hand.thickness_m,
             h: hand.thickness_m + radius_m,
             lengths,
             ratios,
@@ -207,61 +205,83 @@ impl FingerSolver {
         theta: &[f64; MAX_PHALANGES],
         res: &mut [f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
+        let mut cfg = FingerConfig::empty(self.n, set);
+        self.eval_into(c, set, theta, res, &mut cfg).then_some(cfg)
+    }
+
+    /// [`Self::eval`] writing into `cfg` (all of its first N entries); false when impossible.
+    fn eval_into(
+        &self,
+        c: Vec2,
+        set: ContactSet,
+        theta: &[f64; MAX_PHALANGES],
+        res: &mut [f64; MAX_PHALANGES],
+        cfg: &mut FingerConfig,
+    ) -> bool {
         let n = self.n;
         let h = self.h;
-        let mut cfg = FingerConfig::empty(n, set);
+        cfg.n = n;
+        cfg.set = set;
+        let mut dirs = [Vec2::zeros(); MAX_PHALANGES];
         let mut joint = Vec2::new(self.b, 0.0);
         let mut phi_prev = 0.0;
+        let mut e_prev = Vec2::new(1.0, 0.0);
         for k in 0..n {
             cfg.joints[k] = joint;
             let d = c - joint;
-            let phi = if set.contains(k) {
-                // Eq. 3 for a touching phalanx (ε = 0): d = p e + (t + r) n, so
-                // p = sqrt(|d|² − (t + r)²) and φ = atan2(d) − atan2(t + r, p).
-                let p2 = d.norm_squared() - h * h;
+            let e = if set.contains(k) {
+                // Eq. 3 for a touching phalanx (ε = 0): d = p e + (t + r) n with n = R90 e, so
+                // p = sqrt(|d|² − (t + r)²) and e = (p d − (t + r) R90 d) / |d|².
+                let d2 = d.norm_squared();
+                let p2 = d2 - h * h;
                 if p2 <= 0.0 {
-                    return None;
+                    return false;
                 }
                 let p = p2.sqrt();
-                let phi_abs = d.y.atan2(d.x) - h.atan2(p);
-                let th = wrap_angle(phi_abs - phi_prev);
+                let e = Vec2::new(p * d.x + h * d.y, p * d.y - h * d.x) / d2;
+                let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
                 cfg.theta[k] = th;
+                cfg.phi[k] = phi_prev + th;
                 cfg.p[k] = p;
-                phi_prev + th
+                cfg.gap[k] = 0.0;
+                e
             } else {
                 cfg.theta[k] = theta[k];
                 let phi = phi_prev + theta[k];
+                cfg.phi[k] = phi;
                 let (s, co) = phi.sin_cos();
                 cfg.p[k] = co * d.x + s * d.y;
                 // ε_j by rearranging Eq. 3: distance from the infinite line, minus (r + t).
                 cfg.gap[k] = -s * d.x + co * d.y - h;
-                phi
+                Vec2::new(co, s)
             };
-            cfg.phi[k] = phi;
-            joint += Vec2::new(phi.cos(), phi.sin()) * self.lengths[k];
-            phi_prev = phi;
+            dirs[k] = e;
+            joint += e * self.lengths[k];
+            phi_prev = cfg.phi[k];
+            e_prev = e;
         }
         cfg.joints[n] = joint;
         // Eq. 6 from the distal phalanx inwards: T_a R_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k).
         let mut worst: f64 = 0.0;
         for k in (0..n).rev() {
-            let jk = cfg.joints[k];
+            let ck = c - cfg.joints[k];
             let mut moment = 0.0;
             for j in (k + 1)..n {
                 if set.contains(j) {
-                    moment += cfg.force[j] * cfg.dir(j).dot(&(c - jk));
+                    moment += cfg.force[j] * dirs[j].dot(&ck);
                 }
             }
             if set.contains(k) {
                 cfg.force[k] = (self.ta * self.ratios[k] - moment) / cfg.p[k];
                 res[k] = 0.0;
             } else {
+                cfg.force[k] = 0.0;
                 res[k] = self.ratios[k] - moment / self.ta;
                 worst = worst.max(res[k].abs());
             }
         }
         cfg.residual = worst;
-        Some(cfg)
+        true
     }
 
     /// Solve the free joints' torque balance for contact set `set` by damped Newton from `seed`
@@ -272,57 +292,72 @@ impl FingerSolver {
         set: ContactSet,
         seed: &[f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
-        let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
+        let mut free = [0usize; MAX_PHALANGES];
+        let mut m = 0;
+        for j in 0..self.n {
+            if !set.contains(j) {
+                free[m] = j;
+                m += 1;
+            }
+        }
+        let free = &free[..m];
         let mut res = [0.0; MAX_PHALANGES];
         let mut x = *seed;
-        let mut cfg = self.eval(c, set, &x, &mut res)?;
-        let m = free.len();
+        let mut bufs = [FingerConfig::empty(self.n, set), FingerConfig::empty(self.n, set)];
+        let mut cur = 0;
+        if !self.eval_into(c, set, &x, &mut res, &mut bufs[0]) {
+            return None;
+        }
         if m == 0 {
-            return Some(cfg);
+            return Some(bufs[0]);
         }
         let norm = |r: &[f64; MAX_PHALANGES]| free.iter().map(|&j| r[j] * r[j]).sum::<f64>();
         let mut f0 = norm(&res);
+        let mut r1 = [0.0; MAX_PHALANGES];
+        let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
+        let mut dx = [0.0; MAX_PHALANGES];
         for _ in 0..60 {
-            if cfg.residual < 1e-13 {
-                return Some(cfg);
+            if bufs[cur].residual < 1e-13 {
+                return Some(bufs[cur]);
             }
-            // Numerical Jacobian of the free-joint residuals.
+            let other = 1 - cur;
+            // Numerical Jacobian of the free-joint residuals (forward differences).
             let delta = 1e-7;
-            let mut jac = DMatrix::<f64>::zeros(m, m);
-            let mut r1 = [0.0; MAX_PHALANGES];
             for (q, &jq) in free.iter().enumerate() {
                 let mut xp = x;
                 xp[jq] += delta;
-                let (sgn, ok) = match self.eval(c, set, &xp, &mut r1) {
-                    Some(_) => (1.0, true),
-                    None => {
-                        xp[jq] = x[jq] - delta;
-                        (-1.0, self.eval(c, set, &xp, &mut r1).is_some())
+                let sgn = if self.eval_into(c, set, &xp, &mut r1, &mut bufs[other]) {
+                    1.0
+                } else {
+                    xp[jq] = x[jq] - delta;
+                    if !self.eval_into(c, set, &xp, &mut r1, &mut bufs[other]) {
+                        return None;
                     }
+                    -1.0
                 };
-                if !ok {
-                    return None;
-                }
                 for (i, &ji) in free.iter().enumerate() {
-                    jac[(i, q)] = sgn * (r1[ji] - res[ji]) / delta;
+                    jac[i][q] = sgn * (r1[ji] - res[ji]) / delta;
                 }
             }
-            let rhs = DVector::from_iterator(m, free.iter().map(|&j| -res[j]));
-            let dx = jac.lu().solve(&rhs)?;
-            let step_max = dx.amax();
-            let scale = if step_max > 0.5 { 0.5 / step_max } else { 1.0 };
-            let mut alpha = scale;
+            for (i, &ji) in free.iter().enumerate() {
+                dx[i] = -res[ji];
+            }
+            if !solve_linear(&mut jac, &mut dx, m) {
+                break;
+            }
+            let step_max = dx[..m].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            let mut alpha = if step_max > 0.5 { 0.5 / step_max } else { 1.0 };
             let mut accepted = false;
             while alpha > 1e-6 {
                 let mut xt = x;
                 for (i, &ji) in free.iter().enumerate() {
                     xt[ji] = x[ji] + alpha * dx[i];
                 }
-                if let Some(ct) = self.eval(c, set, &xt, &mut r1) {
+                if self.eval_into(c, set, &xt, &mut r1, &mut bufs[other]) {
                     let ft = norm(&r1);
                     if ft < f0 {
                         x = xt;
-                        cfg = ct;
+                        cur = other;
                         res = r1;
                         f0 = ft;
                         accepted = true;
@@ -332,14 +367,10 @@ impl FingerSolver {
                 alpha *= 0.5;
             }
             if !accepted {
-                return if cfg.residual < 1e-10 {
-                    Some(cfg)
-                } else {
-                    None
-                };
+                break;
             }
         }
-        (cfg.residual < 1e-10).then_some(cfg)
+        (bufs[cur].residual < 1e-10).then_some(bufs[cur])
     }
 
     /// All solutions of contact set `set` found without a starting guess: a scan plus Brent for
@@ -384,7 +415,7 @@ impl FingerSolver {
                 }
             }
             m => {
-                let per = ((300f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 12);
+                let per = ((64f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 8);
                 let total = per.pow(m as u32);
                 let lo = -std::f64::consts::PI * 0.9;
                 let hi = std::f64::consts::PI * 0.9;
@@ -452,6 +483,9 @@ impl FingerSolver {
                 }
             }
         }
+        // Along a path (Continue) a new contact set appears continuously from the previous
+        // configuration, so the hint's angles seed every set. Without a path, or when the most
+        // closed configuration is wanted and no seeded one is feasible, search cold.
         let mut candidates: Vec<FingerConfig> = Vec::new();
         if let Some(h) = hint {
             for set in self.contact_sets() {
@@ -460,7 +494,12 @@ impl FingerSolver {
                 }
             }
         }
-        if !candidates.iter().any(|c| self.feasible(c)) {
+        let cold = match (policy, hint) {
+            (_, None) => true,
+            (Policy::MostClosed, Some(_)) => !candidates.iter().any(|c| self.feasible(c)),
+            (Policy::Continue, Some(_)) => false,
+        };
+        if cold {
             for set in self.contact_sets() {
                 self.cold_solutions(c, set, &mut candidates);
             }
@@ -488,14 +527,36 @@ impl FingerSolver {
     }
 }
 
-/// Wrap an angle into (−π, π].
-fn wrap_angle(a: f64) -> f64 {
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let mut x = a % two_pi;
-    if x > std::f64::consts::PI {
-        x -= two_pi;
-    } else if x <= -std::f64::consts::PI {
-        x += two_pi;
+/// Solve the m×m system `a x = b` in place (Gaussian elimination, partial pivoting); `b`
+/// receives x. False when singular.
+fn solve_linear(
+    a: &mut [[f64; MAX_PHALANGES]; MAX_PHALANGES],
+    b: &mut [f64; MAX_PHALANGES],
+    m: usize,
+) -> bool {
+    for col in 0..m {
+        let piv = (col..m)
+            .max_by(|&i, &k| a[i][col].abs().total_cmp(&a[k][col].abs()))
+            .unwrap_or(col);
+        if a[piv][col].abs() < 1e-300 || !a[piv][col].is_finite() {
+            return false;
+        }
+        a.swap(col, piv);
+        b.swap(col, piv);
+        for row in (col + 1)..m {
+            let f = a[row][col] / a[col][col];
+            for k in col..m {
+                a[row][k] -= f * a[col][k];
+            }
+            b[row] -= f * b[col];
+        }
     }
-    x
+    for row in (0..m).rev() {
+        let mut acc = b[row];
+        for k in (row + 1)..m {
+            acc -= a[row][k] * b[k];
+        }
+        b[row] = acc / a[row][row];
+    }
+    b[..m].iter().all(|v| v.is_finite())
 }

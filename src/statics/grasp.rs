@@ -85,15 +85,21 @@ fn palm_stiffness_xx(model: &StaticModel, state: &HandState) -> Option<f64> {
 /// The stable grasp of the model's object (Eqs. 13-17), searched on the symmetry axis from the
 /// palm upwards.
 pub fn find_grasp(model: &StaticModel) -> GraspOutcome {
+    find_grasp_seeded(model, None)
+}
+
+/// [`find_grasp`] with the finger angles of a nearby state (e.g. the grasp of a slightly
+/// different radius) seeding the first finger solves; a cold search runs where they find nothing.
+pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> GraspOutcome {
     let palm = model.palm_height_m();
     let top = model.reach_height_m();
     if top <= palm {
         return Err(NoGrasp::OutOfReach);
     }
     let fscale = model.hand().force_scale_n();
-    let step = model.hand().finger_length_m() / 320.0;
+    let step = model.hand().finger_length_m() / 80.0;
     let count = ((top - palm) / step).ceil() as usize;
-    let mut prev: Option<HandState> = None;
+    let mut prev: Option<HandState> = seed.copied();
     let mut first_unstable: Option<f64> = None;
     for i in 0..=count {
         let y = (palm + step * i as f64).min(top);
@@ -115,7 +121,7 @@ pub fn find_grasp(model: &StaticModel) -> GraspOutcome {
                 }
                 first_unstable.get_or_insert(y);
             }
-            if let Some(p) = prev {
+            if let Some(p) = prev.filter(|_| i > 0) {
                 if p.force.y > 0.0 && s.force.y <= 0.0 {
                     let fy = |yy: f64| {
                         model
@@ -179,7 +185,8 @@ pub struct RadiusSearch {
 
 /// Grid search for the smallest and largest graspable radii from `start_m` in steps of `step_m`.
 pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
-    let graspable = |r: f64| find_grasp(&StaticModel::new(hand, r));
+    let graspable =
+        |r: f64, seed: Option<&HandState>| find_grasp_seeded(&StaticModel::new(hand, r), seed);
     let mut out = RadiusSearch {
         start_m,
         step_m,
@@ -189,19 +196,26 @@ pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
         below: None,
         above: None,
     };
-    if let Err(e) = graspable(start_m) {
-        out.below = Some((start_m, e));
-        out.above = Some((start_m, e));
-        return out;
-    }
+    let start = match graspable(start_m, None) {
+        Ok(g) => g.state,
+        Err(e) => {
+            out.below = Some((start_m, e));
+            out.above = Some((start_m, e));
+            return out;
+        }
+    };
     let mut r_min = start_m;
+    let mut seed = start;
     for k in 1.. {
         let r = start_m - step_m * k as f64;
         if r <= 0.5 * step_m {
             break;
         }
-        match graspable(r) {
-            Ok(_) => r_min = r,
+        match graspable(r, Some(&seed)) {
+            Ok(g) => {
+                r_min = r;
+                seed = g.state;
+            }
             Err(e) => {
                 out.below = Some((r, e));
                 break;
@@ -209,14 +223,18 @@ pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
         }
     }
     let mut r_max = start_m;
+    let mut seed = start;
     let limit = hand.span_m() / std::f64::consts::PI;
     for k in 1.. {
         let r = start_m + step_m * k as f64;
         if r > limit {
             break;
         }
-        match graspable(r) {
-            Ok(_) => r_max = r,
+        match graspable(r, Some(&seed)) {
+            Ok(g) => {
+                r_max = r;
+                seed = g.state;
+            }
             Err(e) => {
                 out.above = Some((r, e));
                 break;

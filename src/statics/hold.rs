@@ -12,6 +12,7 @@ use super::finger::Policy;
 use super::grasp::Grasp;
 use super::roots::{brent, golden_max};
 use super::{HandState, NoEquilibrium, StaticModel, Vec2};
+use rayon::prelude::*;
 
 /// Settings of a hold curve.
 #[derive(Clone, Copy, Debug)]
@@ -249,6 +250,9 @@ impl PullLine<'_> {
                 palm_n: 0.0,
             });
         }
+        if let Some(t) = self.secant(u, v0, g0, &s0, v_guess, window, (vmin, vmax)) {
+            return Ok(t);
+        }
         let dir = if g0 > 0.0 { 1.0 } else { -1.0 };
         let bound = if dir > 0.0 { vmax } else { vmin };
         if v0 == bound {
@@ -290,6 +294,65 @@ impl PullLine<'_> {
             sa = sb;
             step *= 2.0;
         }
+    }
+
+    /// Fast path of [`Self::track`]: secant iterations from the predicted v. Accepted only when
+    /// they converge inside the window and the domain onto a root where g decreases (stable).
+    #[allow(clippy::too_many_arguments)]
+    fn secant(
+        &self,
+        u: f64,
+        v0: f64,
+        g0: f64,
+        s0: &HandState,
+        v_guess: f64,
+        window: f64,
+        (vmin, vmax): (f64, f64),
+    ) -> Option<Tracked> {
+        let length = self.model.hand().finger_length_m();
+        let tiny = 1e-12 * self.fscale;
+        let (mut va, mut ga) = (v0, g0);
+        let mut vb = v0 + 1e-6 * length * if g0 > 0.0 { 1.0 } else { -1.0 };
+        if vb < vmin || vb > vmax {
+            return None;
+        }
+        let (mut gb, mut sb) = self.g(u, vb, s0).ok()?;
+        for _ in 0..8 {
+            let slope = (gb - ga) / (vb - va);
+            if !(slope < 0.0) {
+                return None;
+            }
+            if gb.abs() <= tiny {
+                return Some(Tracked {
+                    v: vb,
+                    state: sb,
+                    palm_n: 0.0,
+                });
+            }
+            let vc = vb - gb / slope;
+            if (vc - v_guess).abs() > window || vc < vmin || vc > vmax {
+                return None;
+            }
+            let (gc, sc) = self.g(u, vc, &sb).ok()?;
+            if !sc.same_contacts(&sb) {
+                return None;
+            }
+            let converged = (vc - vb).abs() < 1e-12 * length;
+            va = vb;
+            ga = gb;
+            vb = vc;
+            gb = gc;
+            sb = sc;
+            if converged || gb.abs() <= tiny {
+                let slope = (gb - ga) / (vb - va);
+                return (slope < 0.0 || gb.abs() <= tiny).then_some(Tracked {
+                    v: vb,
+                    state: sb,
+                    palm_n: 0.0,
+                });
+            }
+        }
+        None
     }
 
     fn point(&self, u: f64, t: &Tracked, kind: PointKind) -> CurvePoint {
@@ -548,7 +611,8 @@ pub fn weakest_direction(
     opts: &HoldOptions,
 ) -> Option<WeakestDirection> {
     let f_h = |w: f64| hold_curve(model, grasp, w, opts).f_h_refined_n;
-    let grid: Vec<(f64, f64)> = grid_rad.iter().map(|&w| (w, f_h(w))).collect();
+    // The directions are independent: sweep them in parallel (order and values deterministic).
+    let grid: Vec<(f64, f64)> = grid_rad.par_iter().map(|&w| (w, f_h(w))).collect();
     let (i_min, &(w_min, f_min)) = grid
         .iter()
         .enumerate()
