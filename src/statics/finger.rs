@@ -386,32 +386,63 @@ impl FingerSolver {
                 }
             }
             1 => {
+                // Scan the free angle; bracket sign changes of the torque residual, including
+                // those between a valid sample and the edge of the valid range (where a touching
+                // phalanx stops reaching the object), then refine by Brent.
                 let k = free[0];
-                let steps = 72;
+                let steps = 144;
                 let lo = -std::f64::consts::PI * 0.98;
                 let hi = std::f64::consts::PI * 0.98;
-                let mut prev: Option<(f64, f64)> = None;
-                for i in 0..=steps {
+                let mut r2 = [0.0; MAX_PHALANGES];
+                let mut th2 = theta;
+                let mut resid = |x: f64| -> Option<f64> {
+                    th2[k] = x;
+                    self.eval(c, set, &th2, &mut r2).map(|_| r2[k])
+                };
+                let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
+                let mut prev: (f64, Option<f64>) = (lo, resid(lo));
+                for i in 1..=steps {
                     let th = lo + (hi - lo) * i as f64 / steps as f64;
-                    theta[k] = th;
-                    let cur = self.eval(c, set, &theta, &mut res).map(|_| (th, res[k]));
-                    if let (Some((a, fa)), Some((b, fb))) = (prev, cur) {
-                        if fa.signum() != fb.signum() {
-                            let mut th2 = theta;
-                            let mut r2 = [0.0; MAX_PHALANGES];
-                            let f = |x: f64| {
-                                th2[k] = x;
-                                self.eval(c, set, &th2, &mut r2).map(|_| r2[k])
+                    let cur = (th, resid(th));
+                    match (prev.1, cur.1) {
+                        (Some(fa), Some(fb)) => brackets.push((prev.0, cur.0, fa, fb)),
+                        (Some(_), None) | (None, Some(_)) => {
+                            // the edge of the valid range, from the valid side
+                            let (mut good, mut bad) = if prev.1.is_some() {
+                                (prev.0, cur.0)
+                            } else {
+                                (cur.0, prev.0)
                             };
-                            if let Some(root) = brent(f, a, b, fa, fb, 1e-15) {
-                                theta[k] = root;
-                                if let Some(cfg) = self.solve_set(c, set, &theta) {
-                                    out.push(cfg);
+                            for _ in 0..48 {
+                                let mid = 0.5 * (good + bad);
+                                if resid(mid).is_some() {
+                                    good = mid;
+                                } else {
+                                    bad = mid;
+                                }
+                            }
+                            if let Some(fe) = resid(good) {
+                                match (prev.1, cur.1) {
+                                    (Some(fa), None) => brackets.push((prev.0, good, fa, fe)),
+                                    (None, Some(fb)) => brackets.push((good, cur.0, fe, fb)),
+                                    _ => {}
                                 }
                             }
                         }
+                        (None, None) => {}
                     }
                     prev = cur;
+                }
+                for (a, b, fa, fb) in brackets {
+                    if fa.signum() == fb.signum() {
+                        continue;
+                    }
+                    if let Some(root) = brent(&mut resid, a, b, fa, fb, 1e-15) {
+                        theta[k] = root;
+                        if let Some(cfg) = self.solve_set(c, set, &theta) {
+                            out.push(cfg);
+                        }
+                    }
                 }
             }
             m => {

@@ -1,0 +1,164 @@
+//! Physical properties the static model must have whatever the hand: the contact force is the
+//! negative gradient of the work field (virtual work), the hand is mirror symmetric, forces are
+//! linear in the cable tension, and nothing but positions changes when all lengths are scaled.
+
+use handrig::hand::Hand;
+use handrig::scenario::Scenario;
+use handrig::statics::grasp::{find_grasp, radius_search};
+use handrig::statics::hold::{hold_curve, HoldOptions, PointKind};
+use handrig::statics::{mirror, HandState, Policy, StaticModel, Vec2};
+use std::collections::BTreeSet;
+use std::path::Path;
+
+fn hand(file: &str) -> (Hand, f64) {
+    let s = Scenario::from_file(Path::new(file)).unwrap();
+    (s.hand, s.object_radius_m)
+}
+
+/// States of many contact types: the points of the hold curves in several directions.
+fn sampled_states(model: &StaticModel) -> Vec<HandState> {
+    let g = find_grasp(model).expect("stable grasp");
+    let mut out = Vec::new();
+    for w in [20.0f64, 45.0, 90.0, 120.0, 150.0] {
+        let c = hold_curve(model, &g, w.to_radians(), &HoldOptions::default());
+        // (not the end point: it sits exactly on a feasibility boundary)
+        out.extend(
+            c.points
+                .iter()
+                .filter(|p| p.kind == PointKind::Sample)
+                .step_by(7)
+                .map(|p| p.state),
+        );
+        // just past every event: a new contact type
+        out.extend(c.events.iter().filter_map(|e| {
+            c.points
+                .iter()
+                .find(|p| p.u_m > e.u_m + 1e-4)
+                .map(|p| p.state)
+        }));
+    }
+    out
+}
+
+#[test]
+fn contact_force_is_minus_the_gradient_of_the_work_field() {
+    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
+        let (h, r) = hand(file);
+        let model = StaticModel::new(&h, r);
+        let scale = h.force_scale_n();
+        let d = 1e-6 * h.finger_length_m();
+        let mut types = BTreeSet::new();
+        let mut checked = 0;
+        for st in sampled_states(&model) {
+            let v = |dp: Vec2| -> Option<f64> {
+                let s = model.solve(st.position + dp, Some(&st), Policy::Continue).ok()?;
+                s.same_contacts(&st).then(|| model.potential_j(&s))
+            };
+            let (Some(xp), Some(xm), Some(yp), Some(ym)) = (
+                v(Vec2::new(d, 0.0)),
+                v(Vec2::new(-d, 0.0)),
+                v(Vec2::new(0.0, d)),
+                v(Vec2::new(0.0, -d)),
+            ) else {
+                continue; // on a contact-change boundary: the gradient is one-sided there
+            };
+            let grad = Vec2::new((xp - xm) / (2.0 * d), (yp - ym) / (2.0 * d));
+            let err = (st.force + grad).norm();
+            let reference = st.force.norm().max(scale);
+            assert!(
+                err <= 1e-6 * reference,
+                "{file} at ({:.3}, {:.3}) mm, {}: F_c = {:?}, −∇W = {:?}, relative error {:.2e}",
+                st.position.x * 1e3,
+                st.position.y * 1e3,
+                st.contacts_label(),
+                st.force,
+                -grad,
+                err / reference
+            );
+            types.insert(st.contacts_label());
+            checked += 1;
+        }
+        assert!(checked >= 20, "{file}: only {checked} positions checked");
+        assert!(types.len() >= 4, "{file}: only contact types {types:?}");
+    }
+}
+
+#[test]
+fn the_hand_is_mirror_symmetric() {
+    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
+        let (h, r) = hand(file);
+        let model = StaticModel::new(&h, r);
+        for st in sampled_states(&model) {
+            let m = model
+                .solve(mirror(st.position), None, Policy::MostClosed)
+                .expect("mirror position solves");
+            let a = model.solve(st.position, None, Policy::MostClosed).unwrap();
+            assert!((m.force - mirror(a.force)).norm() <= 1e-9 * h.force_scale_n());
+            assert_eq!(m.left.set, a.right.set);
+            assert_eq!(m.right.set, a.left.set);
+            for j in 0..h.phalanges() {
+                assert!((m.left.theta[j] - a.right.theta[j]).abs() < 1e-9);
+            }
+        }
+        // and so are the hold curves: W and π − W give the same F_h
+        let g = find_grasp(&model).unwrap();
+        for w in [15.0f64, 40.0, 70.0] {
+            let a = hold_curve(&model, &g, w.to_radians(), &HoldOptions::default());
+            let b = hold_curve(&model, &g, (180.0 - w).to_radians(), &HoldOptions::default());
+            assert!((a.f_h_refined_n - b.f_h_refined_n).abs() < 1e-7, "{file} W = {w}");
+            assert!((a.u_end_m - b.u_end_m).abs() < 1e-7);
+        }
+    }
+}
+
+#[test]
+fn forces_scale_linearly_with_the_cable_tension() {
+    let (h, r) = hand("scenarios/three_phalanx.toml");
+    let a = StaticModel::new(&h, r);
+    let b = StaticModel::new(&h.with_tension(3.0 * h.cable_tension_n), r);
+    let ga = find_grasp(&a).unwrap();
+    let gb = find_grasp(&b).unwrap();
+    assert!((ga.state.position - gb.state.position).norm() < 1e-9);
+    for st in sampled_states(&a) {
+        let sb = b.solve(st.position, Some(&st), Policy::Continue).unwrap();
+        assert!((sb.force - 3.0 * st.force).norm() <= 1e-9 * h.force_scale_n());
+        for j in 0..h.phalanges() {
+            assert!((sb.right.force[j] - 3.0 * st.right.force[j]).abs() < 1e-9);
+            assert!((sb.right.theta[j] - st.right.theta[j]).abs() < 1e-12);
+        }
+    }
+    let ca = hold_curve(&a, &ga, 1.0, &HoldOptions::default());
+    let cb = hold_curve(&b, &gb, 1.0, &HoldOptions::default());
+    assert!((cb.f_h_refined_n - 3.0 * ca.f_h_refined_n).abs() < 1e-8);
+    assert!((cb.f_h_sampled_n - 3.0 * ca.f_h_sampled_n).abs() < 1e-8);
+}
+
+#[test]
+fn scaling_every_length_changes_only_positions() {
+    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
+        let (h, r) = hand(file);
+        let base = StaticModel::new(&h, r);
+        let g0 = find_grasp(&base).unwrap();
+        let c0 = hold_curve(&base, &g0, 60f64.to_radians(), &HoldOptions::default());
+        let q0 = radius_search(&h, r, 1e-3);
+        for k in [1e3, 1e-3] {
+            // metres read as millimetres and the other way round
+            let hk = h.scaled(k);
+            let m = StaticModel::new(&hk, r * k);
+            let g = find_grasp(&m).unwrap();
+            assert!((g.state.position / k - g0.state.position).norm() < 1e-9);
+            let opts = HoldOptions {
+                sample_step_m: 1e-3 * k,
+                max_travel_m: k,
+                event_tol_m: 1e-9 * k,
+            };
+            let c = hold_curve(&m, &g, 60f64.to_radians(), &opts);
+            assert!((c.f_h_sampled_n - c0.f_h_sampled_n).abs() < 1e-8, "{file} ×{k}");
+            assert!((c.f_h_refined_n - c0.f_h_refined_n).abs() < 1e-8);
+            assert!((c.u_end_m / k - c0.u_end_m).abs() < 1e-7);
+            assert_eq!(c.events.len(), c0.events.len());
+            let q = radius_search(&hk, r * k, 1e-3 * k);
+            assert!((q.q_grasp - q0.q_grasp).abs() < 1e-9);
+        }
+    }
+}
