@@ -1,1 +1,83 @@
-fn main(){}
+//! Benchmarks of the static model (issue targets on the 2-core machine):
+//! (a) one finger-configuration solve, (b) the full Table 3 for both paper hands (< 50 ms),
+//! (c) the weakest-direction search over 1°..179° (< 1 s).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use handrig::report::{hold_options, weakest_grid_rad};
+use handrig::scenario::Scenario;
+use handrig::statics::grasp::{find_grasp, radius_search};
+use handrig::statics::hold::{hold_summary, weakest_direction};
+use handrig::statics::{Policy, StaticModel, Vec2};
+use std::hint::black_box;
+use std::path::Path;
+use std::time::Duration;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::from_file(Path::new(&format!("scenarios/{name}.toml"))).unwrap()
+}
+
+fn table3(s: &Scenario) -> (f64, f64) {
+    let model = StaticModel::new(&s.hand, s.object_radius_m);
+    let g = find_grasp(&model).unwrap();
+    let r = radius_search(&s.hand, s.object_radius_m, s.analysis.radius_step_m);
+    let dirs: Vec<f64> = s
+        .pull
+        .directions_deg
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    let h = hold_summary(&model, &g, &dirs, &hold_options(s));
+    (r.q_grasp, h.q_hold)
+}
+
+fn benches(c: &mut Criterion) {
+    let two = scenario("two_phalanx");
+    let three = scenario("three_phalanx");
+
+    // (a) one finger-configuration solve
+    for s in [&two, &three] {
+        let model = StaticModel::new(&s.hand, s.object_radius_m);
+        let g = find_grasp(&model).unwrap();
+        let p = g.state.position + Vec2::new(3e-3, 4e-3);
+        let hint = g.state;
+        c.bench_function(&format!("a_finger_solve_cold/{}", s.name), |b| {
+            b.iter(|| {
+                model
+                    .finger()
+                    .solve(black_box(p), None, Policy::MostClosed)
+                    .unwrap()
+            })
+        });
+        c.bench_function(&format!("a_hand_solve_warm/{}", s.name), |b| {
+            b.iter(|| {
+                model
+                    .solve(black_box(p), Some(&hint), Policy::Continue)
+                    .unwrap()
+            })
+        });
+    }
+
+    // (b) the full Table 3 for both hands
+    c.bench_function("b_table3_both_hands", |b| {
+        b.iter(|| (table3(black_box(&two)), table3(black_box(&three))))
+    });
+
+    // (c) weakest-direction search, 1°..179° plus refinement
+    let mut group = c.benchmark_group("c_weakest_direction");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(8));
+    for s in [&two, &three] {
+        let model = StaticModel::new(&s.hand, s.object_radius_m);
+        let g = find_grasp(&model).unwrap();
+        let grid = weakest_grid_rad(s);
+        let opts = hold_options(s);
+        group.bench_function(s.name.as_str(), |b| {
+            b.iter(|| weakest_direction(&model, &g, &grid, 1e-4f64.to_radians(), &opts).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(static_model, benches);
+criterion_main!(static_model);

@@ -4,6 +4,9 @@
 //! hold objects", Mechanism and Machine Theory 45 (2010) 408-425 (`statics`), built from a
 //! scenario file (`scenario`) describing the hand (`hand`).
 
+// Index loops over phalanges mirror the paper's sums (Σ_j); keep them.
+#![allow(clippy::needless_range_loop)]
+
 pub mod hand;
 pub mod report;
 pub mod scenario;

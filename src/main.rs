@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "handrig", version, about = "Virtual test rig for underactuated robotic hands (Kragten & Herder 2010)")]
+#[command(
+    name = "handrig",
+    version,
+    about = "Virtual test rig for underactuated robotic hands (Kragten & Herder 2010)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -90,7 +94,13 @@ fn main() -> ExitCode {
             directions,
             csv,
             no_weakest,
-        }) => run_static(scenario, *json, directions.clone(), csv.clone(), *no_weakest),
+        }) => run_static(
+            scenario,
+            *json,
+            directions.clone(),
+            csv.clone(),
+            *no_weakest,
+        ),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -127,14 +127,13 @@ pub struct Problem {
 /// A scenario that could not be read or is invalid.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{file}: cannot read scenario: {source}")]
-    Io {
-        file: String,
-        #[source]
-        source: std::io::Error,
-    },
+    #[error("{file}: cannot read scenario: {error}")]
+    Io { file: String, error: std::io::Error },
     #[error("{}", render_problems(file, problems))]
-    Invalid { file: String, problems: Vec<Problem> },
+    Invalid {
+        file: String,
+        problems: Vec<Problem>,
+    },
 }
 
 impl ScenarioError {
@@ -168,7 +167,11 @@ fn render_problems(file: &str, problems: &[Problem]) -> String {
 
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}: `{}`: {}", self.line, self.column, self.key, self.rule)
+        write!(
+            f,
+            "{}:{}: `{}`: {}",
+            self.line, self.column, self.key, self.rule
+        )
     }
 }
 
@@ -217,12 +220,7 @@ struct Checker<'a> {
 impl Checker<'_> {
     fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
         let (line, column) = line_col(self.src, span.start);
-        let value = self
-            .src
-            .get(span.clone())
-            .unwrap_or("")
-            .trim()
-            .to_string();
+        let value = self.src.get(span.clone()).unwrap_or("").trim().to_string();
         self.problems.push(Problem {
             line,
             column,
@@ -245,11 +243,7 @@ impl Checker<'_> {
 
     fn positive_list(&mut self, v: &Spanned<Vec<Spanned<f64>>>, key: &str) -> Vec<f64> {
         if v.get_ref().is_empty() {
-            self.push(
-                v.span(),
-                key,
-                "must list at least one phalanx (N >= 1)",
-            );
+            self.push(v.span(), key, "must list at least one phalanx (N >= 1)");
         }
         v.get_ref()
             .iter()
@@ -263,9 +257,9 @@ impl Scenario {
     /// Read and validate a scenario file.
     pub fn from_file(path: &Path) -> Result<Scenario, ScenarioError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+        let text = std::fs::read_to_string(path).map_err(|error| ScenarioError::Io {
             file: file.clone(),
-            source,
+            error,
         })?;
         Scenario::from_str_named(&text, &file)
     }
@@ -290,13 +284,16 @@ impl Scenario {
                 let msg = e.message().trim().to_string();
                 let key = match msg.split('`').nth(1) {
                     Some(k) if msg.starts_with("missing field") => {
-                        let table = key_at(text, span.start);
-                        if table.is_empty() || table.contains('=') {
-                            k.to_string()
+                        // The span is the table that lacks the key: its header, or the document.
+                        let line = text[span.start.min(text.len())..]
+                            .lines()
+                            .next()
+                            .unwrap_or("");
+                        let t = line.trim();
+                        if t.starts_with('[') && !t.starts_with("[[") {
+                            format!("{}.{k}", t.trim_matches(|c| c == '[' || c == ']').trim())
                         } else {
-                            format!("{}.{k}", table.split('.').next().unwrap_or(""))
-                                .trim_start_matches('.')
-                                .to_string()
+                            k.to_string()
                         }
                     }
                     _ => key_at(text, span.start),
@@ -304,7 +301,12 @@ impl Scenario {
                 let value = if msg.starts_with("missing field") {
                     String::new()
                 } else {
-                    text.get(span).unwrap_or("").trim().chars().take(60).collect()
+                    text.get(span)
+                        .unwrap_or("")
+                        .trim()
+                        .chars()
+                        .take(60)
+                        .collect()
                 };
                 return Err(invalid(vec![Problem {
                     line,
@@ -361,9 +363,14 @@ impl Scenario {
         let r = ck.positive(&raw.object.radius_mm, "object.radius_mm");
         let finger: f64 = lengths.iter().sum();
         let span = 2.0 * finger + 2.0 * b;
-        if r.is_finite() && finger.is_finite() && b.is_finite() && r > 0.0 && finger > 0.0 {
-            if std::f64::consts::PI * r > span {
-                ck.push(
+        if r.is_finite()
+            && finger.is_finite()
+            && b.is_finite()
+            && r > 0.0
+            && finger > 0.0
+            && std::f64::consts::PI * r > span
+        {
+            ck.push(
                     raw.object.radius_mm.span(),
                     "object.radius_mm",
                     format!(
@@ -372,7 +379,6 @@ impl Scenario {
                         span
                     ),
                 );
-            }
         }
         let p = &raw.pull;
         if p.directions_deg.get_ref().is_empty() {
@@ -409,10 +415,19 @@ impl Scenario {
         };
         let radius_step = opt(&mut ck, &a.radius_step_mm, "analysis.radius_step_mm", 1.0);
         let sample_step = opt(&mut ck, &a.sample_step_mm, "analysis.sample_step_mm", 1.0);
-        let weakest_step = opt(&mut ck, &a.weakest_step_deg, "analysis.weakest_step_deg", 1.0);
+        let weakest_step = opt(
+            &mut ck,
+            &a.weakest_step_deg,
+            "analysis.weakest_step_deg",
+            1.0,
+        );
         if let Some(v) = &a.weakest_step_deg {
             if *v.get_ref() >= 90.0 {
-                ck.push(v.span(), "analysis.weakest_step_deg", "must be below 90 degrees");
+                ck.push(
+                    v.span(),
+                    "analysis.weakest_step_deg",
+                    "must be below 90 degrees",
+                );
             }
         }
         if !ck.problems.is_empty() {

@@ -51,7 +51,9 @@ fn contact_force_is_minus_the_gradient_of_the_work_field() {
         let mut checked = 0;
         for st in sampled_states(&model) {
             let v = |dp: Vec2| -> Option<f64> {
-                let s = model.solve(st.position + dp, Some(&st), Policy::Continue).ok()?;
+                let s = model
+                    .solve(st.position + dp, Some(&st), Policy::Continue)
+                    .ok()?;
                 s.same_contacts(&st).then(|| model.potential_j(&s))
             };
             let (Some(xp), Some(xm), Some(yp), Some(ym)) = (
@@ -104,8 +106,16 @@ fn the_hand_is_mirror_symmetric() {
         let g = find_grasp(&model).unwrap();
         for w in [15.0f64, 40.0, 70.0] {
             let a = hold_curve(&model, &g, w.to_radians(), &HoldOptions::default());
-            let b = hold_curve(&model, &g, (180.0 - w).to_radians(), &HoldOptions::default());
-            assert!((a.f_h_refined_n - b.f_h_refined_n).abs() < 1e-7, "{file} W = {w}");
+            let b = hold_curve(
+                &model,
+                &g,
+                (180.0 - w).to_radians(),
+                &HoldOptions::default(),
+            );
+            assert!(
+                (a.f_h_refined_n - b.f_h_refined_n).abs() < 1e-7,
+                "{file} W = {w}"
+            );
             assert!((a.u_end_m - b.u_end_m).abs() < 1e-7);
         }
     }
@@ -153,7 +163,10 @@ fn scaling_every_length_changes_only_positions() {
                 event_tol_m: 1e-9 * k,
             };
             let c = hold_curve(&m, &g, 60f64.to_radians(), &opts);
-            assert!((c.f_h_sampled_n - c0.f_h_sampled_n).abs() < 1e-8, "{file} ×{k}");
+            assert!(
+                (c.f_h_sampled_n - c0.f_h_sampled_n).abs() < 1e-8,
+                "{file} ×{k}"
+            );
             assert!((c.f_h_refined_n - c0.f_h_refined_n).abs() < 1e-8);
             assert!((c.u_end_m / k - c0.u_end_m).abs() < 1e-7);
             assert_eq!(c.events.len(), c0.events.len());

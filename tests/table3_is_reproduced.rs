@@ -29,10 +29,23 @@ fn run(file: &str) -> StaticAnalysis {
 fn check(a: &StaticAnalysis, t: &Table3) {
     let r_min = a.radii.r_min_m.expect("a smallest radius") * 1e3;
     let r_max = a.radii.r_max_m.expect("a largest radius") * 1e3;
-    assert!((r_min - t.r_min_mm).abs() < 1e-6, "r_min {r_min} mm, paper {}", t.r_min_mm);
-    assert!((r_max - t.r_max_mm).abs() < 1e-6, "r_max {r_max} mm, paper {}", t.r_max_mm);
+    assert!(
+        (r_min - t.r_min_mm).abs() < 1e-6,
+        "r_min {r_min} mm, paper {}",
+        t.r_min_mm
+    );
+    assert!(
+        (r_max - t.r_max_mm).abs() < 1e-6,
+        "r_max {r_max} mm, paper {}",
+        t.r_max_mm
+    );
     let q = (100.0 * a.radii.q_grasp).round();
-    assert_eq!(q, t.q_grasp_percent, "Q_grasp {} %", 100.0 * a.radii.q_grasp);
+    assert_eq!(
+        q,
+        t.q_grasp_percent,
+        "Q_grasp {} %",
+        100.0 * a.radii.q_grasp
+    );
     let hold = a.hold.as_ref().expect("hold curves");
     for (c, f) in hold.curves.iter().zip(t.f_h) {
         assert!(
@@ -105,7 +118,11 @@ fn two_phalanx_pull_at_right_angle_ends_with_straight_fingers_and_contact_at_the
     for f in [&last.state.left, &last.state.right] {
         // Only the distal phalanx touches, at its tip, and the finger is straight.
         assert_eq!(f.set.label(2), "2");
-        assert!((f.p[1] - hand.phalanx_lengths_m[1]).abs() < 1e-6, "p_2 = {}", f.p[1]);
+        assert!(
+            (f.p[1] - hand.phalanx_lengths_m[1]).abs() < 1e-6,
+            "p_2 = {}",
+            f.p[1]
+        );
         assert!(f.theta[1].abs() < 1e-3, "θ_2 = {}", f.theta[1]);
     }
     // The paper's Fig. 5: the π/2 peak is the loss of both proximal contacts.
@@ -121,11 +138,16 @@ fn every_peak_is_a_contact_loss() {
     for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
         let a = run(file);
         for c in &a.hold.as_ref().unwrap().curves {
-            let at_event = c
-                .events
-                .iter()
-                .any(|e| (e.u_m - c.u_peak_refined_m).abs() < 1e-9 && e.changes.iter().any(|s| s.ends_with("lost")));
-            assert!(at_event, "{file} W = {:.0}°: peak at u = {} mm is not a contact loss", c.angle_rad.to_degrees(), c.u_peak_refined_m * 1e3);
+            let at_event = c.events.iter().any(|e| {
+                (e.u_m - c.u_peak_refined_m).abs() < 1e-9
+                    && e.changes.iter().any(|s| s.ends_with("lost"))
+            });
+            assert!(
+                at_event,
+                "{file} W = {:.0}°: peak at u = {} mm is not a contact loss",
+                c.angle_rad.to_degrees(),
+                c.u_peak_refined_m * 1e3
+            );
         }
     }
 }

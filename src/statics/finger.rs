@@ -303,7 +303,10 @@ impl FingerSolver {
         let free = &free[..m];
         let mut res = [0.0; MAX_PHALANGES];
         let mut x = *seed;
-        let mut bufs = [FingerConfig::empty(self.n, set), FingerConfig::empty(self.n, set)];
+        let mut bufs = [
+            FingerConfig::empty(self.n, set),
+            FingerConfig::empty(self.n, set),
+        ];
         let mut cur = 0;
         if !self.eval_into(c, set, &x, &mut res, &mut bufs[0]) {
             return None;
@@ -459,7 +462,8 @@ impl FingerSolver {
                     }
                     if let Some(cfg) = self.solve_set(c, set, &theta) {
                         let dup = out.iter().any(|o| {
-                            o.set == set && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
+                            o.set == set
+                                && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
                         });
                         if !dup {
                             out.push(cfg);
@@ -544,9 +548,9 @@ impl FingerSolver {
                 continue;
             }
             let score = match (policy, hint) {
-                (Policy::Continue, Some(h)) => {
-                    -(0..self.n).map(|j| (cfg.theta[j] - h.theta[j]).abs()).sum::<f64>()
-                }
+                (Policy::Continue, Some(h)) => -(0..self.n)
+                    .map(|j| (cfg.theta[j] - h.theta[j]).abs())
+                    .sum::<f64>(),
                 _ => cfg.closure(self.ratios()),
             };
             if best.as_ref().is_none_or(|(s, _)| score > *s) {

@@ -75,7 +75,11 @@ fn palm_stiffness_xx(model: &StaticModel, state: &HandState) -> Option<f64> {
     let d = 1e-6 * model.hand().finger_length_m();
     let f = |dx: f64| -> Option<f64> {
         model
-            .solve(state.position + Vec2::new(dx, 0.0), Some(state), Policy::Continue)
+            .solve(
+                state.position + Vec2::new(dx, 0.0),
+                Some(state),
+                Policy::Continue,
+            )
             .ok()
             .map(|s| s.force.x)
     };

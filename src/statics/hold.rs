@@ -256,9 +256,7 @@ impl PullLine<'_> {
         let dir = if g0 > 0.0 { 1.0 } else { -1.0 };
         let bound = if dir > 0.0 { vmax } else { vmin };
         if v0 == bound {
-            return self
-                .palm_equilibrium(v0, g0, s0)
-                .ok_or(TrackError::Fold);
+            return self.palm_equilibrium(v0, g0, s0).ok_or(TrackError::Fold);
         }
         let mut a = v0;
         let mut fa = g0;
@@ -319,7 +317,7 @@ impl PullLine<'_> {
         let (mut gb, mut sb) = self.g(u, vb, s0).ok()?;
         for _ in 0..8 {
             let slope = (gb - ga) / (vb - va);
-            if !(slope < 0.0) {
+            if slope.is_nan() || slope >= 0.0 {
                 return None;
             }
             if gb.abs() <= tiny {
