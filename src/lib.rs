@@ -7,7 +7,11 @@
 // Index loops over phalanges mirror the paper's sums (Σ_j); keep them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod curve;
 pub mod hand;
+pub mod pulltest;
+pub mod record;
 pub mod report;
+pub mod rig;
 pub mod scenario;
 pub mod statics;

@@ -1,8 +1,12 @@
-//! The handrig command line: parses arguments, calls the library, maps errors to exit codes.
+//! The handrig command line: parses arguments, calls the library, maps errors to exit codes
+//! (0 success, 1 curves that differ beyond the tolerances, 2 errors).
 
 use anyhow::{bail, Context, Result};
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
+use handrig::curve::{compare, Curve, Tolerances};
+use handrig::pulltest::{run_pull_test, PullRequest};
 use handrig::report::{analyse, StaticRequest};
+use handrig::rig::ContactModel;
 use handrig::scenario::Scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -11,15 +15,67 @@ use std::process::ExitCode;
 #[command(
     name = "handrig",
     version,
-    about = "Virtual test rig for underactuated robotic hands (Kragten & Herder 2010)"
+    about = "Virtual test rig for underactuated robotic hands (Kragten & Herder 2010). Without a command: the pull test of the built-in two-phalanx hand."
 )]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
 }
 
+#[derive(Args, Clone, Copy)]
+struct TolArgs {
+    /// Peak force tolerance, relative.
+    #[arg(long, default_value_t = 0.005)]
+    peak_rel: f64,
+    /// Peak and kink position tolerance (mm).
+    #[arg(long, default_value_t = 0.5)]
+    kink_mm: f64,
+    /// Zero-crossing tolerance (mm).
+    #[arg(long, default_value_t = 2.0)]
+    zero_mm: f64,
+    /// RMS difference tolerance, relative to the reference peak.
+    #[arg(long, default_value_t = 0.01)]
+    rms_rel: f64,
+}
+
+impl From<TolArgs> for Tolerances {
+    fn from(t: TolArgs) -> Self {
+        Tolerances {
+            peak_rel: t.peak_rel,
+            kink_mm: t.kink_mm,
+            zero_mm: t.zero_mm,
+            rms_rel: t.rms_rel,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// The virtual pull test: rig vs static model per direction, recorded to MCAP.
+    Pull {
+        /// Scenario file (TOML); the built-in two-phalanx hand when omitted.
+        scenario: Option<PathBuf>,
+        /// Pull direction in degrees from the palm (repeatable; default: the scenario's).
+        #[arg(long = "direction")]
+        directions: Vec<f64>,
+        /// Folder for the recordings.
+        #[arg(long, default_value = "recordings")]
+        out: PathBuf,
+        /// Record nothing.
+        #[arg(long)]
+        no_record: bool,
+        /// Overwrite existing recordings instead of taking the next free name.
+        #[arg(long)]
+        force: bool,
+        /// Override the scenario's contact model: rolling_discs or frictionless.
+        #[arg(long)]
+        contact_model: Option<String>,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        tol: TolArgs,
+    },
     /// The static model: grasp, ability to grasp and hold (a table like the paper's Table 3).
     Static {
         /// Scenario file (TOML); the built-in two-phalanx hand when omitted.
@@ -37,6 +93,18 @@ enum Command {
         #[arg(long)]
         no_weakest: bool,
     },
+    /// Compare two force-displacement curves shape by shape (A is the reference). Each is a CSV
+    /// file (u_mm, force_n[, contacts]), a recording X.mcap (its load cell) or X.mcap#static (the
+    /// static curve stored in it). Exits 1 when they differ beyond the tolerances.
+    Compare {
+        reference: String,
+        test: String,
+        /// Print one JSON object instead of the table.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        tol: TolArgs,
+    },
 }
 
 fn load(path: &Option<PathBuf>) -> Result<Scenario> {
@@ -46,20 +114,25 @@ fn load(path: &Option<PathBuf>) -> Result<Scenario> {
     })
 }
 
+fn check_directions(d: &[f64], flag: &str) -> Result<()> {
+    for &w in d {
+        if !(w.is_finite() && w > 0.0 && w < 180.0) {
+            bail!("{flag}: {w} is not strictly between 0 and 180 degrees");
+        }
+    }
+    Ok(())
+}
+
 fn run_static(
     scenario: &Option<PathBuf>,
     json: bool,
     directions: Option<Vec<f64>>,
     csv: Option<PathBuf>,
     no_weakest: bool,
-) -> Result<()> {
+) -> Result<ExitCode> {
     let scn = load(scenario)?;
     if let Some(d) = &directions {
-        for &w in d {
-            if !(w.is_finite() && w > 0.0 && w < 180.0) {
-                bail!("--directions: {w} is not strictly between 0 and 180 degrees");
-            }
-        }
+        check_directions(d, "--directions")?;
     }
     let req = StaticRequest {
         directions_deg: directions,
@@ -81,29 +154,109 @@ fn run_static(
     } else {
         print!("{}", analysis.to_table());
     }
-    Ok(())
+    Ok(ExitCode::SUCCESS)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_pull(
+    scenario: &Option<PathBuf>,
+    directions: Vec<f64>,
+    out: PathBuf,
+    no_record: bool,
+    force: bool,
+    contact_model: Option<String>,
+    json: bool,
+    tol: Tolerances,
+) -> Result<ExitCode> {
+    let mut scn = load(scenario)?;
+    check_directions(&directions, "--direction")?;
+    if let Some(m) = contact_model {
+        scn.rig.contact_model = match m.as_str() {
+            "rolling_discs" => ContactModel::RollingDiscs,
+            "frictionless" => ContactModel::Frictionless,
+            other => bail!("--contact-model: `{other}` is not rolling_discs or frictionless"),
+        };
+    }
+    let req = PullRequest {
+        directions_deg: (!directions.is_empty()).then_some(directions),
+        out_dir: (!no_record).then_some(out),
+        force,
+        tolerances: tol,
+    };
+    let report = run_pull_test(&scn, &req)?;
+    if json {
+        println!("{}", serde_json::to_string(&report.to_json())?);
+    } else {
+        print!("{}", report.to_table());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_compare(reference: &str, test: &str, json: bool, tol: Tolerances) -> Result<ExitCode> {
+    let a = Curve::from_path(reference)?;
+    let b = Curve::from_path(test)?;
+    let c = compare(&a, &b, &tol);
+    if json {
+        println!("{}", serde_json::to_string(&c)?);
+    } else {
+        println!("reference: {}\ntest:      {}", a.source, b.source);
+        print!("{}", c.to_table());
+    }
+    Ok(if c.pass {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let result = match &cli.command {
-        None => run_static(&None, false, None, None, false),
+    let result = match cli.command {
+        None => run_pull(
+            &None,
+            Vec::new(),
+            PathBuf::from("recordings"),
+            false,
+            false,
+            None,
+            false,
+            Tolerances::default(),
+        ),
+        Some(Command::Pull {
+            scenario,
+            directions,
+            out,
+            no_record,
+            force,
+            contact_model,
+            json,
+            tol,
+        }) => run_pull(
+            &scenario,
+            directions,
+            out,
+            no_record,
+            force,
+            contact_model,
+            json,
+            tol.into(),
+        ),
         Some(Command::Static {
             scenario,
             json,
             directions,
             csv,
             no_weakest,
-        }) => run_static(
-            scenario,
-            *json,
-            directions.clone(),
-            csv.clone(),
-            *no_weakest,
-        ),
+        }) => run_static(&scenario, json, directions, csv, no_weakest),
+        Some(Command::Compare {
+            reference,
+            test,
+            json,
+            tol,
+        }) => run_compare(&reference, &test, json, tol.into()),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("error: {e:#}");
             ExitCode::from(2)

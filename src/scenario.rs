@@ -20,6 +20,7 @@
 //! ```
 
 use crate::hand::{Hand, MAX_PHALANGES};
+use crate::rig::{ContactModel, RigSpec};
 use serde::Deserialize;
 use std::fmt;
 use std::ops::Range;
@@ -40,6 +41,22 @@ struct RawScenario {
     pull: RawPull,
     #[serde(default)]
     analysis: RawAnalysis,
+    #[serde(default)]
+    rig: RawRig,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRig {
+    contact_model: Option<Spanned<String>>,
+    time_step_ms: Option<Spanned<f64>>,
+    substeps: Option<Spanned<i64>>,
+    pgs_iterations: Option<Spanned<i64>>,
+    sample_rate_hz: Option<Spanned<f64>>,
+    contact_frequency_hz: Option<Spanned<f64>>,
+    phalanx_damping_per_s: Option<Spanned<f64>>,
+    density_kg_per_m3: Option<Spanned<f64>>,
+    depth_mm: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -109,6 +126,8 @@ pub struct Scenario {
     pub object_radius_m: f64,
     pub pull: PullSpec,
     pub analysis: AnalysisSpec,
+    /// The virtual rig's settings (section `[rig]`, all optional).
+    pub rig: RigSpec,
 }
 
 /// One problem in a scenario file.
@@ -430,6 +449,7 @@ impl Scenario {
                 );
             }
         }
+        let rig = check_rig(&mut ck, &raw.rig);
         if !ck.problems.is_empty() {
             return Err(invalid(ck.problems));
         }
@@ -456,6 +476,84 @@ impl Scenario {
                 sample_step_m: sample_step * mm,
                 weakest_step_rad: weakest_step.to_radians(),
             },
+            rig,
         })
     }
+}
+
+fn check_rig(ck: &mut Checker, r: &RawRig) -> RigSpec {
+    let mut spec = RigSpec::default();
+    if let Some(m) = &r.contact_model {
+        match m.get_ref().as_str() {
+            "rolling_discs" => spec.contact_model = ContactModel::RollingDiscs,
+            "frictionless" => spec.contact_model = ContactModel::Frictionless,
+            _ => ck.push(
+                m.span(),
+                "rig.contact_model",
+                "must be \"rolling_discs\" or \"frictionless\"",
+            ),
+        }
+    }
+    if let Some(v) = &r.time_step_ms {
+        let dt = ck.positive(v, "rig.time_step_ms");
+        if dt.is_finite() && dt > 20.0 {
+            ck.push(
+                v.span(),
+                "rig.time_step_ms",
+                "must be at most 20 ms: the stiff contacts need a small step",
+            );
+        }
+        spec.time_step_s = dt * 1e-3;
+    }
+    let count =
+        |ck: &mut Checker, v: &Option<Spanned<i64>>, key: &str, max: i64| -> Option<usize> {
+            let v = v.as_ref()?;
+            let x = *v.get_ref();
+            if x < 1 || x > max {
+                ck.push(v.span(), key, format!("must be an integer from 1 to {max}"));
+                None
+            } else {
+                Some(x as usize)
+            }
+        };
+    if let Some(n) = count(ck, &r.substeps, "rig.substeps", 64) {
+        spec.substeps = n;
+    }
+    spec.pgs_iterations = count(ck, &r.pgs_iterations, "rig.pgs_iterations", 64);
+    if let Some(v) = &r.sample_rate_hz {
+        let hz = ck.positive(v, "rig.sample_rate_hz");
+        if hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step_s * (1.0 - 1e-9) {
+            ck.push(
+                v.span(),
+                "rig.sample_rate_hz",
+                format!(
+                    "a sample period of {:.3} ms is shorter than the time step of {:.3} ms",
+                    1e3 / hz,
+                    spec.time_step_s * 1e3
+                ),
+            );
+        }
+        spec.sample_rate_hz = hz;
+    }
+    if let Some(v) = &r.contact_frequency_hz {
+        spec.contact_frequency_hz = ck.positive(v, "rig.contact_frequency_hz");
+    }
+    if let Some(v) = &r.phalanx_damping_per_s {
+        let c = *v.get_ref();
+        if !c.is_finite() || c < 0.0 {
+            ck.push(
+                v.span(),
+                "rig.phalanx_damping_per_s",
+                "must be a finite number >= 0",
+            );
+        }
+        spec.phalanx_damping_per_s = c;
+    }
+    if let Some(v) = &r.density_kg_per_m3 {
+        spec.density_kg_per_m3 = ck.positive(v, "rig.density_kg_per_m3");
+    }
+    if let Some(v) = &r.depth_mm {
+        spec.depth_m = ck.positive(v, "rig.depth_mm") * 1e-3;
+    }
+    spec
 }

@@ -1,0 +1,457 @@
+//! Bodies, joints and colliders of the rig from a [`Hand`], the cable torques, the carriage and
+//! the load cell. One [`RigWorld`] holds the rapier world and the handles into it.
+
+use super::{ContactModel, RigSpec};
+use crate::hand::Hand;
+use crate::statics::Vec2;
+use rapier2d::prelude::*;
+use std::collections::HashMap;
+
+/// Most phalanges per finger the rig can build: two fingers of N phalanges use 2N collision
+/// groups, and two more are reserved for the object and the palm.
+pub const MAX_RIG_PHALANGES: usize = 15;
+
+const OBJECT_BIT: u32 = 1 << 30;
+const PALM_BIT: u32 = 1 << 31;
+
+fn v2(v: Vector) -> Vec2 {
+    Vec2::new(v.x as f64, v.y as f64)
+}
+
+fn gv(v: Vec2) -> Vector {
+    Vector::new(v.x as f32, v.y as f32)
+}
+
+/// Contact of one phalanx with the object, as read from the rapier solver.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct PhalanxContact {
+    /// Normal force on the object (N), magnitude.
+    pub force_n: f64,
+    /// Force vector on the object (N).
+    pub force: Vec2,
+    /// Contact point (m, world), averaged over the manifold's active points.
+    pub point: Vec2,
+    /// Deepest penetration (m), ≥ 0.
+    pub penetration_m: f64,
+}
+
+/// The rig's rapier world.
+pub struct RigWorld {
+    pub world: PhysicsWorld,
+    n: usize,
+    /// [finger][phalanx]: finger 0 = left, 1 = right.
+    phalanges: Vec<Vec<RigidBodyHandle>>,
+    collider_to_phalanx: HashMap<ColliderHandle, (usize, usize)>,
+    /// The body the carriage holds (the axle, or the single disc).
+    object: RigidBodyHandle,
+    object_colliders: Vec<ColliderHandle>,
+    /// The rolling discs (empty for the frictionless model).
+    discs: Vec<RigidBodyHandle>,
+    torques: Vec<f64>,
+    carriage: Option<(RigidBodyHandle, ImpulseJointHandle)>,
+    palm_collider: ColliderHandle,
+}
+
+/// +1 for the right finger (index 1), −1 for the left (index 0): the mirror of Eq. 4.
+fn side_sign(f: usize) -> f32 {
+    if f == 1 {
+        1.0
+    } else {
+        -1.0
+    }
+}
+
+impl RigWorld {
+    /// Build the rig for `hand` holding an object of radius `radius_m`, the fingers straight and
+    /// open, the object centred at `object_start`.
+    pub fn new(hand: &Hand, radius_m: f64, spec: &RigSpec, object_start: Vec2) -> RigWorld {
+        let n = hand.phalanges();
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO; // the real rig lies in a horizontal plane
+        let soft = SpringCoefficients::new(
+            spec.contact_frequency_hz as f32,
+            spec.contact_damping_ratio as f32,
+        );
+        let ip = IntegrationParameters {
+            dt: spec.time_step_s as f32,
+            num_solver_iterations: spec.substeps, // = substeps in rapier 0.36
+            num_internal_pgs_iterations: spec
+                .pgs_iterations
+                .unwrap_or(spec.contact_model.default_pgs_iterations()),
+            contact_softness: soft,
+            static_contact_softness: soft,
+            // A recycled contact keeps a stale point while a disc slides.
+            contact_recycling: false,
+            ..IntegrationParameters::default()
+        };
+        world.integration_parameters = ip;
+
+        let density = (spec.density_kg_per_m3 * spec.depth_m) as f32; // areal, kg/m²
+        let t = hand.thickness_m as f32;
+        let b = hand.half_palm_width_m as f32;
+        let all_phalanx_bits: u32 = (0..2 * n).fold(0, |a, k| a | (1 << k));
+
+        // Palm: a fixed plate whose surface is y = t_p, between the proximal joints.
+        let palm = world.insert_body(RigidBodyBuilder::fixed());
+        let palm_collider = world.insert_collider(
+            ColliderBuilder::cuboid(b, t)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(InteractionGroups::new(
+                    Group::from_bits_retain(PALM_BIT),
+                    Group::from_bits_retain(OBJECT_BIT),
+                    InteractionTestMode::And,
+                )),
+            Some(palm),
+        );
+
+        let rolling = spec.contact_model == ContactModel::RollingDiscs;
+        let mut phalanges = vec![Vec::new(), Vec::new()];
+        let mut collider_to_phalanx = HashMap::new();
+        for f in 0..2 {
+            let s = side_sign(f);
+            let mut prev = palm;
+            let mut anchor = Vector::new(s * b, 0.0);
+            let mut x = s * b;
+            for j in 0..n {
+                let l = hand.phalanx_lengths_m[j] as f32;
+                let k = f * n + j;
+                let (body, col) = world.insert(
+                    RigidBodyBuilder::dynamic()
+                        .translation(Vector::new(x, 0.0))
+                        .can_sleep(false),
+                    // The phalanx: centre line along its length, contact surface at +t.
+                    ColliderBuilder::cuboid(l / 2.0, t)
+                        .translation(Vector::new(s * l / 2.0, 0.0))
+                        .density(density)
+                        .friction(if rolling {
+                            spec.disc_friction as f32
+                        } else {
+                            0.0
+                        })
+                        .friction_combine_rule(if rolling {
+                            CoefficientCombineRule::Max
+                        } else {
+                            CoefficientCombineRule::Min
+                        })
+                        .collision_groups(InteractionGroups::new(
+                            Group::from_bits_retain(1 << k),
+                            Group::from_bits_retain(if rolling { 1 << k } else { OBJECT_BIT }),
+                            InteractionTestMode::And,
+                        )),
+                );
+                let lo = if j == 0 {
+                    0.0
+                } else {
+                    spec.distal_joint_min_rad as f32
+                };
+                let hi = spec.joint_max_rad as f32;
+                let limits = if f == 1 { [lo, hi] } else { [-hi, -lo] };
+                world.insert_impulse_joint(
+                    prev,
+                    body,
+                    RevoluteJointBuilder::new()
+                        .local_anchor1(anchor)
+                        .local_anchor2(Vector::ZERO)
+                        .limits(limits)
+                        .contacts_enabled(false),
+                );
+                phalanges[f].push(body);
+                collider_to_phalanx.insert(col, (f, j));
+                prev = body;
+                anchor = Vector::new(s * l, 0.0);
+                x += s * l;
+            }
+        }
+
+        // The object.
+        let r = radius_m as f32;
+        let disc_area = std::f32::consts::PI * r * r;
+        let mut object_colliders = Vec::new();
+        let mut discs = Vec::new();
+        let object = if rolling {
+            // The axle carries the object's mass; each disc is thin and turns freely on it.
+            let axle = world.insert_body(
+                RigidBodyBuilder::dynamic()
+                    .translation(gv(object_start))
+                    .lock_rotations()
+                    .additional_mass(density * disc_area)
+                    .can_sleep(false),
+            );
+            for k in 0..2 * n {
+                let (disc, col) = world.insert(
+                    RigidBodyBuilder::dynamic()
+                        .translation(gv(object_start))
+                        .can_sleep(false),
+                    ColliderBuilder::ball(r)
+                        .density(density / (2 * n) as f32)
+                        .friction(spec.disc_friction as f32)
+                        .friction_combine_rule(CoefficientCombineRule::Max)
+                        .collision_groups(InteractionGroups::new(
+                            Group::from_bits_retain((1 << k) | OBJECT_BIT),
+                            Group::from_bits_retain((1 << k) | PALM_BIT),
+                            InteractionTestMode::And,
+                        )),
+                );
+                world.insert_impulse_joint(
+                    axle,
+                    disc,
+                    RevoluteJointBuilder::new()
+                        .local_anchor1(Vector::ZERO)
+                        .local_anchor2(Vector::ZERO)
+                        .contacts_enabled(false),
+                );
+                object_colliders.push(col);
+                discs.push(disc);
+            }
+            axle
+        } else {
+            let (body, col) = world.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(gv(object_start))
+                    .lock_rotations()
+                    .can_sleep(false),
+                ColliderBuilder::ball(r)
+                    .density(density)
+                    .friction(0.0)
+                    .friction_combine_rule(CoefficientCombineRule::Min)
+                    .collision_groups(InteractionGroups::new(
+                        Group::from_bits_retain(OBJECT_BIT),
+                        Group::from_bits_retain(all_phalanx_bits | PALM_BIT),
+                        InteractionTestMode::And,
+                    )),
+            );
+            object_colliders.push(col);
+            body
+        };
+
+        let torques = (0..n)
+            .map(|j| hand.pulley_radii_m[j] * hand.cable_tension_n)
+            .collect();
+        RigWorld {
+            world,
+            n,
+            phalanges,
+            collider_to_phalanx,
+            object,
+            object_colliders,
+            discs,
+            torques,
+            carriage: None,
+            palm_collider,
+        }
+    }
+
+    /// Number of phalanges per finger.
+    pub fn phalanges(&self) -> usize {
+        self.n
+    }
+
+    /// The cable: joint j gets τ_j = r_j F_a in flexion, as +τ_j on phalanx j and −τ_j on the
+    /// body before it (the fixed palm for j = 1). rapier keeps user torques until reset.
+    pub fn apply_cable(&mut self) {
+        for f in 0..2 {
+            let s = side_sign(f) as f64;
+            for j in 0..self.n {
+                let own = self.torques[j];
+                let next = if j + 1 < self.n {
+                    self.torques[j + 1]
+                } else {
+                    0.0
+                };
+                let body = &mut self.world.bodies[self.phalanges[f][j]];
+                body.reset_torques(true);
+                body.add_torque((s * (own - next)) as f32, true);
+            }
+        }
+    }
+
+    /// Set the body angular damping of every phalanx (1/s).
+    pub fn set_phalanx_damping(&mut self, c: f64) {
+        for f in 0..2 {
+            for &h in &self.phalanges[f] {
+                self.world.bodies[h].set_angular_damping(c as f32);
+            }
+        }
+    }
+
+    /// Set the angular damping of the rolling discs (1/s): their spin is an undamped degree of
+    /// freedom that the contact friction couples to the fingers.
+    pub fn set_disc_damping(&mut self, c: f64) {
+        for &h in &self.discs {
+            self.world.bodies[h].set_angular_damping(c as f32);
+        }
+    }
+
+    /// Set the linear damping of the object (1/s).
+    pub fn set_object_damping(&mut self, c: f64) {
+        self.world.bodies[self.object].set_linear_damping(c as f32);
+    }
+
+    /// Relative joint angles θ_j of finger `f` (0 left, 1 right), flexion positive (rad).
+    pub fn angles(&self, f: usize) -> Vec<f64> {
+        let s = side_sign(f) as f64;
+        let mut prev = 0.0;
+        self.phalanges[f]
+            .iter()
+            .map(|&h| {
+                let a = self.world.bodies[h].rotation().angle() as f64;
+                let th = s * (a - prev);
+                prev = a;
+                th
+            })
+            .collect()
+    }
+
+    /// The object centre (m).
+    pub fn object_position(&self) -> Vec2 {
+        v2(self.world.bodies[self.object].translation())
+    }
+
+    /// The object's speed (m/s).
+    pub fn object_speed(&self) -> f64 {
+        v2(self.world.bodies[self.object].linvel()).norm()
+    }
+
+    /// Largest speed of a phalanx tip or the object (m/s): the runaway check.
+    pub fn max_speed(&self) -> f64 {
+        let mut m = self.object_speed();
+        for f in 0..2 {
+            for &h in &self.phalanges[f] {
+                let b = &self.world.bodies[h];
+                let w = (b.angvel() as f64).abs();
+                m = m.max(v2(b.linvel()).norm() + w * 0.2);
+            }
+        }
+        m
+    }
+
+    /// The first non-finite body state, if any: (what, value).
+    pub fn non_finite(&self) -> Option<String> {
+        for (h, b) in self.world.bodies.iter() {
+            let p = b.translation();
+            let v = b.linvel();
+            let finite = [p.x, p.y, v.x, v.y, b.angvel(), b.rotation().angle()]
+                .iter()
+                .all(|x| x.is_finite());
+            if !finite {
+                return Some(format!("state of body {:?}", h.into_raw_parts()));
+            }
+        }
+        None
+    }
+
+    /// Contacts of every phalanx with the object: [finger][phalanx], and whether the object
+    /// touches the palm (force on the object, N).
+    pub fn contacts(&self) -> (Vec<Vec<PhalanxContact>>, Vec2) {
+        let dt = self.world.integration_parameters.dt as f64;
+        let mut out = vec![vec![PhalanxContact::default(); self.n]; 2];
+        let mut palm = Vec2::zeros();
+        let mut weights = vec![vec![0.0f64; self.n]; 2];
+        for &oc in &self.object_colliders {
+            for pair in self.world.contact_pairs_with(oc) {
+                let obj_is_1 = pair.collider1 == oc;
+                let other = if obj_is_1 {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let target = self.collider_to_phalanx.get(&other).copied();
+                let is_palm = other == self.palm_collider;
+                if target.is_none() && !is_palm {
+                    continue;
+                }
+                let c1 = &self.world.colliders[pair.collider1];
+                for m in pair.manifolds() {
+                    // The normal points from collider 1 to collider 2; collider 2 receives +n·impulse.
+                    let n = v2(m.data.normal);
+                    let on_obj = if obj_is_1 { -n } else { n };
+                    for p in &m.points {
+                        let imp = p.data.impulse as f64;
+                        if imp <= 0.0 {
+                            continue;
+                        }
+                        let f = on_obj * (imp / dt);
+                        if is_palm {
+                            palm += f;
+                            continue;
+                        }
+                        let (fi, j) = target.unwrap();
+                        let c = &mut out[fi][j];
+                        c.force += f;
+                        let w = c1.position().transform_point(p.local_p1);
+                        c.point += v2(w) * imp;
+                        weights[fi][j] += imp;
+                        c.penetration_m = c.penetration_m.max(-(p.dist as f64));
+                    }
+                }
+            }
+        }
+        for f in 0..2 {
+            for j in 0..self.n {
+                let c = &mut out[f][j];
+                if weights[f][j] > 0.0 {
+                    c.point /= weights[f][j];
+                }
+                c.force_n = c.force.norm();
+            }
+        }
+        (out, palm)
+    }
+
+    /// Attach the kinematic carriage at the object's position, joined by a prismatic joint whose
+    /// free axis is e_v = (−sin W, cos W): the object is pulled along e_u and free across it.
+    pub fn attach_carriage(&mut self, angle_rad: f64) {
+        let p = self.world.bodies[self.object].translation();
+        let carriage = self.world.insert_body(
+            RigidBodyBuilder::kinematic_position_based()
+                .translation(p)
+                .can_sleep(false),
+        );
+        let ev = Vector::new(-(angle_rad.sin() as f32), angle_rad.cos() as f32);
+        let joint = self.world.insert_impulse_joint(
+            carriage,
+            self.object,
+            PrismaticJointBuilder::new(ev)
+                .local_anchor1(Vector::ZERO)
+                .local_anchor2(Vector::ZERO)
+                .contacts_enabled(false),
+        );
+        self.carriage = Some((carriage, joint));
+    }
+
+    /// Move the carriage to `position` by the end of the next step.
+    pub fn move_carriage(&mut self, position: Vec2) {
+        if let Some((c, _)) = self.carriage {
+            self.world.bodies[c].set_next_kinematic_translation(gv(position));
+        }
+    }
+
+    /// The carriage position (m).
+    pub fn carriage_position(&self) -> Option<Vec2> {
+        self.carriage
+            .map(|(c, _)| v2(self.world.bodies[c].translation()))
+    }
+
+    /// The load cell: the force the carriage's joint applies to the object (N, world frame).
+    /// rapier's joint `impulses` are in body 1's joint frame, on body 1, and cover only the last
+    /// substep: F_object = −R(body1)·R(frame1)·impulses / (dt / substeps).
+    pub fn load_cell(&self) -> Vec2 {
+        let Some((c, j)) = self.carriage else {
+            return Vec2::zeros();
+        };
+        let Some(joint) = self.world.impulse_joints.get(j) else {
+            return Vec2::zeros();
+        };
+        let ip = &self.world.integration_parameters;
+        let dt_sub = ip.dt as f64 / ip.num_solver_iterations.max(1) as f64;
+        let imp = Vector::new(joint.impulses.x, joint.impulses.y);
+        let frame = self.world.bodies[c].rotation() * joint.data.local_frame1.rotation;
+        -v2(frame.transform_vector(imp)) / dt_sub
+    }
+
+    /// Step the world once.
+    pub fn step(&mut self) {
+        self.world.step();
+    }
+}

@@ -1,0 +1,139 @@
+//! The virtual pull-test rig: a rapier2d twin of the paper's Fig. 4 set-up (section 5.2).
+//!
+//! Phalanges are rigid bodies on revolute joints; the constant cable tension reaches joint j as the
+//! torque r_j F_a; the object is either coaxial rolling discs on an axle (as built in the paper's
+//! rig) or one frictionless disc; a kinematic carriage pulls it along W at the scenario's speed,
+//! leaving it free across W, and the load cell reads the prismatic joint's constraint force.
+//!
+//! rapier2d computes in f32; handrig converts to f64 at this boundary.
+
+pub mod build;
+pub mod pull;
+
+pub use build::RigWorld;
+pub use pull::{run_pull, NoSink, PullSetup, RigEnd, RigEvent, RigRun, RigSample, SampleSink};
+
+/// How the object touches the phalanges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactModel {
+    /// Coaxial discs, one per phalanx, free to rotate on a common axle, each colliding only with
+    /// its own phalanx, with friction so that they roll: kinematically and kinetically equivalent
+    /// to frictionless sliding (section 5.2). The paper's rig.
+    RollingDiscs,
+    /// One disc, zero friction on both colliders (combine rule Min).
+    Frictionless,
+}
+
+impl ContactModel {
+    /// Inner solver iterations this contact model needs by default.
+    pub fn default_pgs_iterations(self) -> usize {
+        match self {
+            ContactModel::RollingDiscs => 4,
+            ContactModel::Frictionless => 1,
+        }
+    }
+
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ContactModel::RollingDiscs => "rolling_discs",
+            ContactModel::Frictionless => "frictionless",
+        }
+    }
+}
+
+/// Settings of the rig (scenario section `[rig]`), SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigSpec {
+    pub contact_model: ContactModel,
+    /// Simulation time step (s).
+    pub time_step_s: f64,
+    /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`).
+    pub substeps: usize,
+    /// Inner PGS iterations per substep (`num_internal_pgs_iterations`); `None` takes the contact
+    /// model's default: 4 for rolling discs (their friction constraints need converging, one
+    /// iteration leaves a self-sustained oscillation), 1 for frictionless contact.
+    pub pgs_iterations: Option<usize>,
+    /// Load-cell (DAQ) sample rate (Hz); each sample averages the steps since the last one.
+    pub sample_rate_hz: f64,
+    /// Contact natural frequency (Hz) and damping ratio: stiff, so the disc does not sink into a
+    /// jointed phalanx.
+    pub contact_frequency_hz: f64,
+    pub contact_damping_ratio: f64,
+    /// Material density of phalanges and discs (kg/m³) and the plate depth out of plane (m).
+    pub density_kg_per_m3: f64,
+    pub depth_m: f64,
+    /// Body angular damping of the phalanges during the pull (1/s). Not joint damping: it damps a
+    /// slow solver oscillation of the sliding fingers with sub-substeps; its bias is measured in
+    /// the README (quasi-static angular speeds are ~0.01 rad/s).
+    pub phalanx_damping_per_s: f64,
+    /// Joint limits (rad): proximal joint [0, max] (the finger cannot fold through the palm), the
+    /// others [distal_min, max] (a slight hyperextension allowance so a straight free phalanx is
+    /// not pressed against a stop).
+    pub joint_max_rad: f64,
+    pub distal_joint_min_rad: f64,
+    /// Friction coefficient of rolling discs and phalanges (rolling_discs only).
+    pub disc_friction: f64,
+    /// Where the object starts above the palm before the grasp phase (m above r + t_p).
+    pub start_gap_m: f64,
+    /// Longest grasp phase (s) and the speed under which the grasp counts as settled (m/s).
+    pub grasp_max_time_s: f64,
+    pub settle_speed_m_per_s: f64,
+    /// Blow-up detection: runaway speed (m/s) and penetration (m) bounds.
+    pub max_speed_m_per_s: f64,
+    pub max_penetration_m: f64,
+}
+
+impl Default for RigSpec {
+    fn default() -> Self {
+        RigSpec {
+            contact_model: ContactModel::RollingDiscs,
+            time_step_s: 4e-3,
+            substeps: 4,
+            pgs_iterations: None,
+            sample_rate_hz: 100.0,
+            contact_frequency_hz: 1e4,
+            contact_damping_ratio: 1.0,
+            density_kg_per_m3: 2700.0,
+            depth_m: 10e-3,
+            phalanx_damping_per_s: 20.0,
+            joint_max_rad: 170f64.to_radians(),
+            distal_joint_min_rad: -10f64.to_radians(),
+            disc_friction: 1.0,
+            start_gap_m: 6.5e-3,
+            grasp_max_time_s: 4.0,
+            settle_speed_m_per_s: 1e-5,
+            max_speed_m_per_s: 50.0,
+            max_penetration_m: 2e-3,
+        }
+    }
+}
+
+/// Why a rig run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum RigError {
+    #[error("scenario `{scenario}`: the simulation blew up at t = {time_s:.4} s (u = {u_mm:.3} mm): {quantity} = {value:.4e}, limit {limit:.4e}")]
+    BlowUp {
+        scenario: String,
+        time_s: f64,
+        u_mm: f64,
+        quantity: String,
+        value: f64,
+        limit: f64,
+    },
+    #[error("scenario `{scenario}`: the object did not settle in a grasp within {time_s:.2} s (speed {speed_m_per_s:.3e} m/s, {contacts} contacts)")]
+    NotSettled {
+        scenario: String,
+        time_s: f64,
+        speed_m_per_s: f64,
+        contacts: usize,
+    },
+    #[error("scenario `{scenario}`: the rig supports at most {max} phalanges per finger (rapier collision groups), the hand has {n}")]
+    TooManyPhalanges {
+        scenario: String,
+        n: usize,
+        max: usize,
+    },
+    #[error("recording interrupted: {0}")]
+    Sink(#[from] std::io::Error),
+}
