@@ -2,54 +2,55 @@ use handrig::rig::*;
 use handrig::scenario::Scenario;
 use handrig::statics::Vec2;
 fn main() {
-    let s = Scenario::from_file(std::path::Path::new("scenarios/two_phalanx.toml")).unwrap();
+    let f = std::env::args().nth(1).unwrap();
+    let s = Scenario::from_file(std::path::Path::new(&f)).unwrap();
     let mut spec = RigSpec::default();
-    if let Ok(v) = std::env::var("MU") {
-        spec.disc_friction = v.parse().unwrap();
+    if std::env::var("FL").is_ok() {
+        spec.contact_model = ContactModel::Frictionless;
     }
-    if let Ok(v) = std::env::var("SUB") {
-        spec.substeps = v.parse().unwrap();
-    }
-    if let Ok(v) = std::env::var("DT") {
-        spec.time_step_s = v.parse::<f64>().unwrap() * 1e-3;
-    }
-    if let Ok(v) = std::env::var("HZ") {
-        spec.contact_frequency_hz = v.parse().unwrap();
-    }
-    let mut rig = RigWorld::new(&s.hand, s.object_radius_m, &spec, Vec2::new(0.0, 0.080));
-    if let Ok(v) = std::env::var("WS") {
-        rig.world.integration_parameters.warmstart_coefficient = v.parse().unwrap();
-    }
-    if let Ok(v) = std::env::var("FBP") {
-        rig.world.integration_parameters.friction_in_bias_pass = v == "1";
-    }
-    if let Ok(v) = std::env::var("PGS") {
-        rig.world.integration_parameters.num_internal_pgs_iterations = v.parse().unwrap();
-    }
+    let n = s.hand.phalanges();
+    let start = Vec2::new(0.0, s.object_radius_m + s.hand.thickness_m + 6.5e-3);
+    let model = handrig::statics::StaticModel::new(&s.hand, s.object_radius_m);
+    let st = model
+        .solve(start, None, handrig::statics::Policy::MostClosed)
+        .unwrap();
+    println!(
+        "static pose {:?} {}",
+        &st.right.theta[..n],
+        st.contacts_label()
+    );
+    let pose = [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()];
+    let mut rig = RigWorld::new(&s.hand, s.object_radius_m, &spec, start, Some(&pose));
     rig.set_object_damping(20.0);
-    rig.set_phalanx_damping(5.0);
-    if let Ok(v) = std::env::var("DD") {
-        rig.set_disc_damping(v.parse().unwrap());
-    }
-    for k in 0..1000 {
+    rig.set_phalanx_damping(
+        std::env::var("PD")
+            .map(|v| v.parse().unwrap())
+            .unwrap_or(5.0),
+    );
+    for k in 0..500 {
         rig.apply_cable();
         rig.step();
-        if k % 50 == 0 {
+        if k % 10 == 0 && k < 100 || k % 50 == 0 {
             let (c, _) = rig.contacts();
             let p = rig.object_position();
             println!(
-                "t={:.2} obj=({:.4},{:.4}) v={:.2e} angR {:?} F {:?}",
+                "t={:.3} obj=({:.3},{:.3}) v={:.2e} angR {:?} F {:?} pen {:.2}",
                 k as f64 * spec.time_step_s,
                 p.x * 1e3,
                 p.y * 1e3,
                 rig.object_speed(),
                 rig.angles(1)
                     .iter()
-                    .map(|a| (a.to_degrees() * 100.0).round() / 100.0)
+                    .map(|a| (a.to_degrees() * 10.0).round() / 10.0)
                     .collect::<Vec<_>>(),
                 c[1].iter()
                     .map(|x| (x.force_n * 1000.0).round() / 1000.0)
-                    .collect::<Vec<_>>()
+                    .collect::<Vec<_>>(),
+                c.iter()
+                    .flatten()
+                    .map(|x| x.penetration_m)
+                    .fold(0.0, f64::max)
+                    * 1e3
             );
         }
     }

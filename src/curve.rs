@@ -53,20 +53,23 @@ impl Curve {
         }
     }
 
-    /// A rig run's load-cell curve.
+    /// A rig run's load-cell curve, up to the end of its quasi-static part (the snap or the
+    /// release; the recording keeps the rest).
     pub fn from_rig(r: &RigRun) -> Curve {
+        let end = r.quasi_static_end_m();
         Curve {
             source: format!("rig, W = {:.1}°", r.angle_rad.to_degrees()),
             points: r
                 .samples
                 .iter()
+                .take_while(|s| s.u_m <= end)
                 .map(|s| CurvePoint {
                     u_mm: s.u_m * 1e3,
                     force_n: s.force_u_n,
                     contacts: Some(s.contacts_label()),
                 })
                 .collect(),
-            end_reason: Some(r.end.as_str().to_string()),
+            end_reason: Some(r.end_reason().to_string()),
         }
     }
 
@@ -400,9 +403,10 @@ impl Comparison {
     }
 }
 
-/// Compare `test` against `reference` shape by shape: peak force and position, every kink of the
-/// reference before its end (same count, each within `kink_mm`), its zero crossings, and the RMS
-/// of the difference over the reference's range.
+/// Compare `test` against `reference` shape by shape: peak force and position, every kink before
+/// the end of the shorter curve (same count, each within `kink_mm`), the reference's zero
+/// crossings there, and the RMS of the difference over the range both cover, relative to the
+/// reference's peak.
 pub fn compare(reference: &Curve, test: &Curve, tol: &Tolerances) -> Comparison {
     let a = Shape::of(reference);
     let b = Shape::of(test);
@@ -469,11 +473,11 @@ pub fn compare(reference: &Curve, test: &Curve, tol: &Tolerances) -> Comparison 
             tol.zero_mm,
         );
     }
-    // RMS over the reference's range.
+    // RMS over the range both curves cover (a rig may release before the static end).
     let mut sum = 0.0;
     let mut count = 0usize;
     for q in &test.points {
-        if q.u_mm >= a.end_u_mm {
+        if q.u_mm >= a.end_u_mm.min(b.end_u_mm) {
             break;
         }
         if let Some(fr) = reference.force_at(q.u_mm) {

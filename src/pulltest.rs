@@ -154,7 +154,7 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
                 return Err(PullError::Rig { error, recording });
             }
         };
-        meta.insert("rig_end".into(), rig.end.as_str().into());
+        meta.insert("rig_end".into(), rig.end_reason().into());
         let comparison = compare(
             &Curve::from_static(&static_curve),
             &Curve::from_rig(&rig),
@@ -217,7 +217,8 @@ impl PullReport {
                         "f_h_n": r.rig.f_h_n,
                         "u_peak_mm": mm(r.rig.u_peak_m),
                         "u_release_mm": r.rig.u_release_m.map(mm),
-                        "end": r.rig.end.as_str(),
+                        "u_snap_mm": r.rig.u_snap_m.map(mm),
+                        "end": r.rig.end_reason(),
                         "contact_model": self.scenario.rig.contact_model.as_str(),
                         "kinks": c.test.kinks,
                         "zero_crossings_mm": c.test.zero_crossings_mm,

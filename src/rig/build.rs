@@ -62,9 +62,16 @@ fn side_sign(f: usize) -> f32 {
 }
 
 impl RigWorld {
-    /// Build the rig for `hand` holding an object of radius `radius_m`, the fingers straight and
-    /// open, the object centred at `object_start`.
-    pub fn new(hand: &Hand, radius_m: f64, spec: &RigSpec, object_start: Vec2) -> RigWorld {
+    /// Build the rig for `hand` holding an object of radius `radius_m` centred at `object_start`,
+    /// each finger posed by its relative joint angles `pose` ([left, right], flexion positive,
+    /// rad); straight and open fingers when `None`.
+    pub fn new(
+        hand: &Hand,
+        radius_m: f64,
+        spec: &RigSpec,
+        object_start: Vec2,
+        pose: Option<&[Vec<f64>; 2]>,
+    ) -> RigWorld {
         let n = hand.phalanges();
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO; // the real rig lies in a horizontal plane
@@ -112,13 +119,16 @@ impl RigWorld {
             let s = side_sign(f);
             let mut prev = palm;
             let mut anchor = Vector::new(s * b, 0.0);
-            let mut x = s * b;
+            let mut joint_pos = Vector::new(s * b, 0.0);
+            let mut phi = 0.0f32;
             for j in 0..n {
                 let l = hand.phalanx_lengths_m[j] as f32;
                 let k = f * n + j;
+                phi += pose.map_or(0.0, |p| p[f][j] as f32);
                 let (body, col) = world.insert(
                     RigidBodyBuilder::dynamic()
-                        .translation(Vector::new(x, 0.0))
+                        .translation(joint_pos)
+                        .rotation(s * phi)
                         .can_sleep(false),
                     // The phalanx: centre line along its length, contact surface at +t.
                     ColliderBuilder::cuboid(l / 2.0, t)
@@ -160,7 +170,7 @@ impl RigWorld {
                 collider_to_phalanx.insert(col, (f, j));
                 prev = body;
                 anchor = Vector::new(s * l, 0.0);
-                x += s * l;
+                joint_pos += Vector::new(s * l * phi.cos(), l * phi.sin());
             }
         }
 
@@ -296,7 +306,10 @@ impl RigWorld {
             .iter()
             .map(|&h| {
                 let a = self.world.bodies[h].rotation().angle() as f64;
-                let th = s * (a - prev);
+                let d = a - prev;
+                let d = (d + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                    - std::f64::consts::PI;
+                let th = s * d;
                 prev = a;
                 th
             })

@@ -26,11 +26,13 @@ pub enum ContactModel {
 }
 
 impl ContactModel {
-    /// Inner solver iterations this contact model needs by default.
+    /// Inner solver iterations this contact model needs by default: with one, the contact
+    /// forces of several touching phalanges and the joints of the closed chain are not converged
+    /// and the rig oscillates (contacts flicker near a loss, free phalanges chatter).
     pub fn default_pgs_iterations(self) -> usize {
         match self {
-            ContactModel::RollingDiscs => 4,
-            ContactModel::Frictionless => 1,
+            ContactModel::RollingDiscs => 8,
+            ContactModel::Frictionless => 4,
         }
     }
 
@@ -51,8 +53,8 @@ pub struct RigSpec {
     /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`).
     pub substeps: usize,
     /// Inner PGS iterations per substep (`num_internal_pgs_iterations`); `None` takes the contact
-    /// model's default: 4 for rolling discs (their friction constraints need converging, one
-    /// iteration leaves a self-sustained oscillation), 1 for frictionless contact.
+    /// model's default (8 for rolling discs, 4 frictionless: with fewer, the discs' friction and
+    /// the closed chain of fingers, object and carriage are not converged and the rig oscillates).
     pub pgs_iterations: Option<usize>,
     /// Load-cell (DAQ) sample rate (Hz); each sample averages the steps since the last one.
     pub sample_rate_hz: f64,
@@ -79,6 +81,10 @@ pub struct RigSpec {
     /// Longest grasp phase (s) and the speed under which the grasp counts as settled (m/s).
     pub grasp_max_time_s: f64,
     pub settle_speed_m_per_s: f64,
+    /// The object counts as snapped out of its quasi-static equilibrium (the rig's counterpart of
+    /// the static model's fold) when it moves across the pull direction this many times faster
+    /// than along it: |dv/du| above this.
+    pub snap_dv_du: f64,
     /// Blow-up detection: runaway speed (m/s) and penetration (m) bounds.
     pub max_speed_m_per_s: f64,
     pub max_penetration_m: f64,
@@ -96,13 +102,14 @@ impl Default for RigSpec {
             contact_damping_ratio: 1.0,
             density_kg_per_m3: 2700.0,
             depth_m: 10e-3,
-            phalanx_damping_per_s: 20.0,
+            phalanx_damping_per_s: 200.0,
             joint_max_rad: 170f64.to_radians(),
             distal_joint_min_rad: -10f64.to_radians(),
             disc_friction: 1.0,
             start_gap_m: 6.5e-3,
             grasp_max_time_s: 4.0,
             settle_speed_m_per_s: 1e-5,
+            snap_dv_du: 10.0,
             max_speed_m_per_s: 50.0,
             max_penetration_m: 2e-3,
         }

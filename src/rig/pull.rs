@@ -5,7 +5,7 @@
 use super::build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 use super::{RigError, RigSpec};
 use crate::hand::Hand;
-use crate::statics::Vec2;
+use crate::statics::{Policy, StaticModel, Vec2};
 use std::time::Instant;
 
 /// One load-cell sample: the average over the simulation steps since the previous sample.
@@ -67,6 +67,25 @@ pub struct RigEvent {
     pub changes: Vec<String>,
 }
 
+impl RigRun {
+    /// Where the quasi-static part of the pull ends: the snap, or the release, or the last
+    /// sample (m).
+    pub fn quasi_static_end_m(&self) -> f64 {
+        self.u_snap_m
+            .or(self.u_release_m)
+            .unwrap_or_else(|| self.samples.last().map_or(0.0, |s| s.u_m))
+    }
+
+    /// Why the quasi-static part ended: "snap", or the pull's end.
+    pub fn end_reason(&self) -> &'static str {
+        if self.u_snap_m.is_some() {
+            "snap"
+        } else {
+            self.end.as_str()
+        }
+    }
+}
+
 /// Why the pull stopped.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RigEnd {
@@ -99,7 +118,11 @@ pub struct RigRun {
     pub end: RigEnd,
     /// Travel at which every contact was lost (m).
     pub u_release_m: Option<f64>,
-    /// Largest load-cell force and where (N, m).
+    /// Travel at which the object snapped sideways out of its quasi-static equilibrium
+    /// (|dv/du| above [`RigSpec::snap_dv_du`]), if it did before the release (m).
+    pub u_snap_m: Option<f64>,
+    /// Largest load-cell force over the quasi-static part of the pull (up to the snap or the
+    /// release) and where (N, m).
     pub f_h_n: f64,
     pub u_peak_m: f64,
     /// Steps of the whole run (grasp and pull), simulated seconds, wall seconds.
@@ -198,13 +221,21 @@ pub fn run_pull(
         spec,
     };
     let dt = spec.time_step_s;
+    // The fingers start closed on the object held just above the palm (their static contact
+    // configuration there), as when the cable is tensioned around a placed object; then the
+    // object is released and finds its grasp.
     let start = Vec2::new(0.0, setup.radius_m + hand.thickness_m + spec.start_gap_m);
-    let mut rig = RigWorld::new(hand, setup.radius_m, spec, start);
+    let model = StaticModel::new(hand, setup.radius_m);
+    let pose = model
+        .solve(start, None, Policy::MostClosed)
+        .ok()
+        .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()]);
+    let mut rig = RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref());
     let mut steps: u64 = 0;
 
     // Grasp phase: the object is free in the plane, damped so that it settles; the fingers close.
     rig.set_object_damping(20.0);
-    rig.set_phalanx_damping(5.0);
+    rig.set_phalanx_damping(spec.phalanx_damping_per_s.max(5.0));
     let mut t = 0.0;
     let mut calm = 0.0;
     loop {
@@ -368,8 +399,17 @@ pub fn run_pull(
             break RigEnd::MaxTravel;
         }
     };
+    let u_snap_m = samples
+        .windows(2)
+        .find(|w| {
+            let du = w[1].u_m - w[0].u_m;
+            du > 0.0 && ((w[1].v_m - w[0].v_m) / du).abs() > spec.snap_dv_du
+        })
+        .map(|w| w[0].u_m)
+        .filter(|&u| released_at.is_none_or(|r| u < r));
+    let quasi_static_end = u_snap_m.or(released_at).unwrap_or(f64::INFINITY);
     let (mut f_h, mut u_peak) = (f64::NEG_INFINITY, 0.0);
-    for s in &samples {
+    for s in samples.iter().take_while(|s| s.u_m <= quasi_static_end) {
         if s.force_u_n > f_h {
             f_h = s.force_u_n;
             u_peak = s.u_m;
@@ -384,6 +424,7 @@ pub fn run_pull(
         events,
         end,
         u_release_m: released_at,
+        u_snap_m,
         f_h_n: f_h,
         u_peak_m: u_peak,
         steps,
