@@ -86,8 +86,9 @@ fn metadata(s: &Scenario, angle_deg: f64) -> BTreeMap<String, String> {
     m.insert("scenario_text".into(), s.text.clone());
     m.insert("direction_deg".into(), format!("{angle_deg}"));
     m.insert("contact_model".into(), r.contact_model.as_str().into());
-    m.insert("time_step_s".into(), format!("{}", r.time_step_s));
+    m.insert("time_step_s".into(), format!("{}", r.time_step()));
     m.insert("substeps".into(), format!("{}", r.substeps));
+    m.insert("pgs_iterations".into(), format!("{}", r.pgs()));
     m.insert("sample_rate_hz".into(), format!("{}", r.sample_rate_hz));
     m.insert(
         "speed_mm_per_s".into(),
@@ -245,7 +246,7 @@ impl PullReport {
                         "wall_s": r.rig.wall_s,
                         "sim_s": r.rig.sim_s,
                         "steps": r.rig.steps,
-                        "time_step_ms": self.scenario.rig.time_step_s * 1e3,
+                        "time_step_ms": self.scenario.rig.time_step() * 1e3,
                         "substeps": self.scenario.rig.substeps,
                         "real_time_factor": r.rig.sim_s / r.rig.wall_s.max(1e-12),
                     },
@@ -265,7 +266,7 @@ impl PullReport {
             self.scenario.name,
             self.scenario.file,
             spec.contact_model.as_str(),
-            spec.time_step_s * 1e3,
+            spec.time_step() * 1e3,
             spec.substeps,
             spec.sample_rate_hz
         );

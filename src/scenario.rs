@@ -503,7 +503,7 @@ fn check_rig(ck: &mut Checker, r: &RawRig) -> RigSpec {
                 "must be at most 20 ms: the stiff contacts need a small step",
             );
         }
-        spec.time_step_s = dt * 1e-3;
+        spec.time_step_s = Some(dt * 1e-3);
     }
     let count =
         |ck: &mut Checker, v: &Option<Spanned<i64>>, key: &str, max: i64| -> Option<usize> {
@@ -522,14 +522,14 @@ fn check_rig(ck: &mut Checker, r: &RawRig) -> RigSpec {
     spec.pgs_iterations = count(ck, &r.pgs_iterations, "rig.pgs_iterations", 64);
     if let Some(v) = &r.sample_rate_hz {
         let hz = ck.positive(v, "rig.sample_rate_hz");
-        if hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step_s * (1.0 - 1e-9) {
+        if hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step() * (1.0 - 1e-9) {
             ck.push(
                 v.span(),
                 "rig.sample_rate_hz",
                 format!(
                     "a sample period of {:.3} ms is shorter than the time step of {:.3} ms",
                     1e3 / hz,
-                    spec.time_step_s * 1e3
+                    spec.time_step() * 1e3
                 ),
             );
         }

@@ -212,6 +212,8 @@ impl McapRecorder {
             .profile("")
             .library(format!("handrig {HANDRIG_VERSION}"))
             .compression(Some(mcap::Compression::Zstd))
+            .compression_level(1)
+            .compression_threads(0)
             .create(BufWriter::new(file))
             .map_err(mcap_err)?;
         let mut channels = BTreeMap::new();

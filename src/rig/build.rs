@@ -80,11 +80,9 @@ impl RigWorld {
             spec.contact_damping_ratio as f32,
         );
         let ip = IntegrationParameters {
-            dt: spec.time_step_s as f32,
+            dt: spec.time_step() as f32,
             num_solver_iterations: spec.substeps, // = substeps in rapier 0.36
-            num_internal_pgs_iterations: spec
-                .pgs_iterations
-                .unwrap_or(spec.contact_model.default_pgs_iterations()),
+            num_internal_pgs_iterations: spec.pgs(),
             contact_softness: soft,
             static_contact_softness: soft,
             // A recycled contact keeps a stale point while a disc slides.

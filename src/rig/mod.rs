@@ -26,6 +26,16 @@ pub enum ContactModel {
 }
 
 impl ContactModel {
+    /// The time step this contact model needs by default (s): the frictionless disc slides and
+    /// needs 4 ms for contact gains to land within 0.5 mm; the rolling discs reach the same
+    /// accuracy at 5 ms (measured, README).
+    pub fn default_time_step_s(self) -> f64 {
+        match self {
+            ContactModel::RollingDiscs => 5e-3,
+            ContactModel::Frictionless => 4e-3,
+        }
+    }
+
     /// Inner solver iterations this contact model needs by default: with one, the contact
     /// forces of several touching phalanges and the joints of the closed chain are not converged
     /// and the rig oscillates (contacts flicker near a loss, free phalanges chatter).
@@ -48,8 +58,9 @@ impl ContactModel {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigSpec {
     pub contact_model: ContactModel,
-    /// Simulation time step (s).
-    pub time_step_s: f64,
+    /// Simulation time step (s); `None` takes the contact model's default (see
+    /// [`RigSpec::time_step`]).
+    pub time_step_s: Option<f64>,
     /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`).
     pub substeps: usize,
     /// Inner PGS iterations per substep (`num_internal_pgs_iterations`); `None` takes the contact
@@ -94,7 +105,7 @@ impl Default for RigSpec {
     fn default() -> Self {
         RigSpec {
             contact_model: ContactModel::RollingDiscs,
-            time_step_s: 4e-3,
+            time_step_s: None,
             substeps: 4,
             pgs_iterations: None,
             sample_rate_hz: 100.0,
@@ -113,6 +124,20 @@ impl Default for RigSpec {
             max_speed_m_per_s: 50.0,
             max_penetration_m: 2e-3,
         }
+    }
+}
+
+impl RigSpec {
+    /// The time step in use (s).
+    pub fn time_step(&self) -> f64 {
+        self.time_step_s
+            .unwrap_or(self.contact_model.default_time_step_s())
+    }
+
+    /// The inner PGS iterations in use.
+    pub fn pgs(&self) -> usize {
+        self.pgs_iterations
+            .unwrap_or(self.contact_model.default_pgs_iterations())
     }
 }
 

@@ -220,7 +220,7 @@ pub fn run_pull(
         scenario: setup.scenario,
         spec,
     };
-    let dt = spec.time_step_s;
+    let dt = spec.time_step();
     // The fingers start closed on the object held just above the palm (their static contact
     // configuration there), as when the cable is tensioned around a placed object; then the
     // object is released and finds its grasp.
