@@ -521,19 +521,25 @@ fn check_rig(ck: &mut Checker, r: &RawRig) -> RigSpec {
     }
     spec.pgs_iterations = count(ck, &r.pgs_iterations, "rig.pgs_iterations", 64);
     if let Some(v) = &r.sample_rate_hz {
-        let hz = ck.positive(v, "rig.sample_rate_hz");
-        if hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step() * (1.0 - 1e-9) {
-            ck.push(
-                v.span(),
-                "rig.sample_rate_hz",
-                format!(
-                    "a sample period of {:.3} ms is shorter than the time step of {:.3} ms",
-                    1e3 / hz,
-                    spec.time_step() * 1e3
-                ),
-            );
-        }
-        spec.sample_rate_hz = hz;
+        spec.sample_rate_hz = ck.positive(v, "rig.sample_rate_hz");
+    }
+    let hz = spec.sample_rate_hz;
+    if hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step() * (1.0 - 1e-9) {
+        // Name the key the user wrote (the rate, else the step).
+        let (span, key) = match (&r.sample_rate_hz, &r.time_step_ms) {
+            (Some(v), _) => (v.span(), "rig.sample_rate_hz"),
+            (None, Some(v)) => (v.span(), "rig.time_step_ms"),
+            (None, None) => (0..0, "rig.sample_rate_hz"),
+        };
+        ck.push(
+            span,
+            key,
+            format!(
+                "the DAQ sample period {:.3} ms is shorter than the time step {:.3} ms",
+                1e3 / hz,
+                spec.time_step() * 1e3
+            ),
+        );
     }
     if let Some(v) = &r.contact_frequency_hz {
         spec.contact_frequency_hz = ck.positive(v, "rig.contact_frequency_hz");

@@ -291,6 +291,14 @@ impl RigWorld {
         }
     }
 
+    /// Apply a constant external force to the object (N, world frame) until changed: rapier
+    /// keeps user forces until reset, so this resets first.
+    pub fn set_object_force(&mut self, f: Vec2) {
+        let b = &mut self.world.bodies[self.object];
+        b.reset_forces(true);
+        b.add_force(gv(f), true);
+    }
+
     /// Set the linear damping of the object (1/s).
     pub fn set_object_damping(&mut self, c: f64) {
         self.world.bodies[self.object].set_linear_damping(c as f32);

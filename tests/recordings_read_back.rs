@@ -1,0 +1,155 @@
+//! A pull recording reads back with the mcap crate: every channel with its JSON schema, the
+//! expected message counts, monotonic log times, a summary with a metadata record; two runs of
+//! the same scenario record identical messages; an existing recording is never overwritten
+//! unless `--force` is given.
+
+use handrig::record::mcap::{
+    read_recording, CARRIAGE, CONTACTS, EVENTS, JOINTS, LOAD_CELL, STATIC_CURVE,
+};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn short_scenario(dir: &Path) -> PathBuf {
+    let text = include_str!("../scenarios/two_phalanx.toml").replace(
+        "speed_mm_per_s = 1.76",
+        "speed_mm_per_s = 1.76\nmax_travel_mm = 6.0",
+    );
+    std::fs::create_dir_all(dir).unwrap();
+    let p = dir.join("short.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn pull(scenario: &Path, out: &Path, extra: &[&str]) -> Value {
+    let o = Command::new(env!("CARGO_BIN_EXE_handrig"))
+        .arg("pull")
+        .arg(scenario)
+        .args(["--direction", "90", "--json", "--out"])
+        .arg(out)
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("handrig-rec-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn a_recording_has_every_channel_schema_and_message() {
+    let dir = tmp("read");
+    let scen = short_scenario(&dir);
+    let v = pull(&scen, &dir, &[]);
+    let run = &v["runs"][0];
+    let path = PathBuf::from(run["recording"].as_str().unwrap());
+    assert_eq!(path, dir.join("two_phalanx-w90.mcap"));
+    let rec = read_recording(&path).unwrap();
+    assert!(rec.has_summary, "summary and index");
+    for topic in [LOAD_CELL, CONTACTS, JOINTS, CARRIAGE, EVENTS, STATIC_CURVE] {
+        let (name, enc) = rec
+            .schemas
+            .get(topic)
+            .unwrap_or_else(|| panic!("no schema for {topic}"));
+        assert_eq!(enc, "jsonschema", "{topic}");
+        assert!(name.starts_with("handrig."));
+        let msgs = &rec.topics[topic];
+        assert!(!msgs.is_empty(), "{topic} is empty");
+        assert!(
+            msgs.windows(2).all(|w| w[1].0 >= w[0].0),
+            "{topic}: log times not monotonic"
+        );
+    }
+    // One message per DAQ sample on each rig channel: 100 Hz over 6 mm at 1.76 mm/s.
+    let n = rec.topics[LOAD_CELL].len();
+    let expected = (6.0 / 1.76 * 100.0) as usize;
+    assert!(
+        (n as i64 - expected as i64).abs() <= 2,
+        "{n} samples, expected about {expected}"
+    );
+    for topic in [CONTACTS, JOINTS, CARRIAGE] {
+        assert_eq!(rec.topics[topic].len(), n, "{topic}");
+    }
+    // The static curve for the same direction and travel, every 0.1 mm plus its events.
+    let st = &rec.topics[STATIC_CURVE];
+    assert!(st.len() >= 61, "static points: {}", st.len());
+    assert!((st.last().unwrap().1["u_mm"].as_f64().unwrap() - 6.0).abs() < 1e-6);
+    assert!(st.iter().any(|(_, p)| p["kind"] == "event"));
+    // The peak's contact loss is an event.
+    let ev = &rec.topics[EVENTS];
+    assert!(ev.iter().any(|(_, e)| e["changes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|c| c == "L1 lost")));
+    // Load-cell messages carry what the schema says; u grows at the pull speed.
+    let (t, last) = rec.topics[LOAD_CELL].last().unwrap();
+    for k in ["t_s", "u_mm", "v_mm", "force_u_n", "force_v_n"] {
+        assert!(last[k].is_f64(), "{k}");
+    }
+    assert!((last["u_mm"].as_f64().unwrap() - 1.76 * last["t_s"].as_f64().unwrap()).abs() < 0.02);
+    assert_eq!(*t, (last["t_s"].as_f64().unwrap() * 1e9).round() as u64);
+    let md = &rec.metadata;
+    assert_eq!(md["complete"], "true");
+    assert_eq!(md["scenario"], "two_phalanx");
+    assert!(md["scenario_text"].contains("max_travel_mm = 6.0"));
+    assert_eq!(md["handrig_version"], env!("CARGO_PKG_VERSION"));
+    assert!(
+        md["rapier_version"].starts_with("0.36"),
+        "{}",
+        md["rapier_version"]
+    );
+    assert_eq!(md["direction_deg"], "90");
+    // No temporary file is left behind.
+    let leftovers: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .filter(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        .collect();
+    assert!(leftovers.is_empty());
+}
+
+#[test]
+fn the_same_scenario_records_the_same_messages() {
+    let dir = tmp("det");
+    let scen = short_scenario(&dir);
+    let a = pull(&scen, &dir.join("a"), &[]);
+    let b = pull(&scen, &dir.join("b"), &[]);
+    let ra = read_recording(Path::new(a["runs"][0]["recording"].as_str().unwrap())).unwrap();
+    let rb = read_recording(Path::new(b["runs"][0]["recording"].as_str().unwrap())).unwrap();
+    assert_eq!(ra.topics, rb.topics, "message data differ between two runs");
+    assert_eq!(ra.metadata, rb.metadata);
+    assert_eq!(a["runs"][0]["rig"], b["runs"][0]["rig"]);
+}
+
+#[test]
+fn an_existing_recording_is_never_overwritten() {
+    let dir = tmp("keep");
+    let scen = short_scenario(&dir);
+    let first = pull(&scen, &dir, &[]);
+    let p1 = PathBuf::from(first["runs"][0]["recording"].as_str().unwrap());
+    let before = std::fs::read(&p1).unwrap();
+    std::fs::write(&p1, b"a recording the user cares about").unwrap();
+    let second = pull(&scen, &dir, &[]);
+    let p2 = PathBuf::from(second["runs"][0]["recording"].as_str().unwrap());
+    assert_eq!(p2, dir.join("two_phalanx-w90.1.mcap"));
+    assert_eq!(
+        std::fs::read(&p1).unwrap(),
+        b"a recording the user cares about"
+    );
+    assert_eq!(
+        std::fs::read(&p2).unwrap(),
+        before,
+        "same content under the new name"
+    );
+    let forced = pull(&scen, &dir, &["--force"]);
+    assert_eq!(
+        PathBuf::from(forced["runs"][0]["recording"].as_str().unwrap()),
+        p1
+    );
+    assert_eq!(std::fs::read(&p1).unwrap(), before);
+}
