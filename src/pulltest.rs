@@ -62,8 +62,8 @@ pub enum PullError {
     Record(#[from] RecordError),
 }
 
-/// The static curve used for comparison: sampled every 0.1 mm so that linear interpolation
-/// between its points (which include every contact event exactly) is accurate.
+/// The static curve used for comparison: sampled every 0.25 mm so that linear interpolation
+/// between its points (which include every contact event exactly) is accurate to ~1e-4 N.
 pub fn comparison_curve(
     model: &StaticModel,
     grasp: &Grasp,
@@ -71,7 +71,7 @@ pub fn comparison_curve(
     angle_rad: f64,
 ) -> HoldCurve {
     let opts = HoldOptions {
-        sample_step_m: 1e-4,
+        sample_step_m: 2.5e-4,
         max_travel_m: s.pull.max_travel_m,
         ..HoldOptions::default()
     };

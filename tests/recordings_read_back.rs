@@ -74,9 +74,9 @@ fn a_recording_has_every_channel_schema_and_message() {
     for topic in [CONTACTS, JOINTS, CARRIAGE] {
         assert_eq!(rec.topics[topic].len(), n, "{topic}");
     }
-    // The static curve for the same direction and travel, every 0.1 mm plus its events.
+    // The static curve for the same direction and travel, every 0.25 mm plus its events.
     let st = &rec.topics[STATIC_CURVE];
-    assert!(st.len() >= 61, "static points: {}", st.len());
+    assert!(st.len() >= 25, "static points: {}", st.len());
     assert!((st.last().unwrap().1["u_mm"].as_f64().unwrap() - 6.0).abs() < 1e-6);
     assert!(st.iter().any(|(_, p)| p["kind"] == "event"));
     // The peak's contact loss is an event.

@@ -211,9 +211,9 @@ impl McapRecorder {
         let mut writer = mcap::WriteOptions::new()
             .profile("")
             .library(format!("handrig {HANDRIG_VERSION}"))
-            .compression(Some(mcap::Compression::Zstd))
-            .compression_level(1)
-            .compression_threads(0)
+            // Uncompressed chunks: zstd took a quarter of a fast pull's time for a 4x smaller
+            // file (recordings are a few MB); readers handle both.
+            .compression(None)
             .create(BufWriter::new(file))
             .map_err(mcap_err)?;
         let mut channels = BTreeMap::new();

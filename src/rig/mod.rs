@@ -26,13 +26,14 @@ pub enum ContactModel {
 }
 
 impl ContactModel {
-    /// The time step this contact model needs by default (s): the frictionless disc slides and
-    /// needs 4 ms for contact gains to land within 0.5 mm; the rolling discs reach the same
-    /// accuracy at 5 ms (measured, README).
+    /// The time step this contact model needs by default (s): with the frictionless disc the
+    /// slowly closing contact gains of the three-phalanx hand land within 0.38 mm of the static
+    /// model at 3.5 ms (0.49 mm at 4 ms, 0.73 mm at 5 ms); the rolling discs reach 0.31 mm at
+    /// 5 ms (measured, README).
     pub fn default_time_step_s(self) -> f64 {
         match self {
             ContactModel::RollingDiscs => 5e-3,
-            ContactModel::Frictionless => 4e-3,
+            ContactModel::Frictionless => 3.5e-3,
         }
     }
 
