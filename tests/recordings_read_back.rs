@@ -98,8 +98,13 @@ fn a_recording_has_every_channel_schema_and_message() {
     let (a, b) = (&car[0].1, &car[car.len() - 1].1);
     let dt = b["t_s"].as_f64().unwrap() - a["t_s"].as_f64().unwrap();
     let dy = b["carriage_y_mm"].as_f64().unwrap() - a["carriage_y_mm"].as_f64().unwrap();
-    assert!((dy - 1.76 * dt).abs() < 0.02, "carriage moved {dy} mm in {dt} s");
-    assert!((b["carriage_x_mm"].as_f64().unwrap() - a["carriage_x_mm"].as_f64().unwrap()).abs() < 1e-6);
+    assert!(
+        (dy - 1.76 * dt).abs() < 0.02,
+        "carriage moved {dy} mm in {dt} s"
+    );
+    assert!(
+        (b["carriage_x_mm"].as_f64().unwrap() - a["carriage_x_mm"].as_f64().unwrap()).abs() < 1e-6
+    );
     let md = &rec.metadata;
     assert_eq!(md["complete"], "true");
     assert_eq!(md["scenario"], "two_phalanx");
