@@ -26,6 +26,7 @@ fn request(out: Option<std::path::PathBuf>) -> PullRequest {
         out_dir: out,
         force: true,
         tolerances: Tolerances::default(),
+        stop: None,
     }
 }
 

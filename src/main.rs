@@ -1,15 +1,17 @@
 //! The handrig command line: parses arguments, calls the library, maps errors to exit codes
-//! (0 success, 1 curves that differ beyond the tolerances, 2 errors).
+//! (0 success, 1 curves that differ beyond the tolerances, 2 errors, 130 interrupted).
 
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use handrig::curve::{compare, Curve, Tolerances};
-use handrig::pulltest::{run_pull_test, PullRequest};
+use handrig::pulltest::{run_pull_test, PullError, PullRequest};
 use handrig::report::{analyse, StaticRequest};
-use handrig::rig::ContactModel;
+use handrig::rig::{ContactModel, RigError};
 use handrig::scenario::Scenario;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 #[derive(Parser)]
 #[command(
@@ -92,6 +94,11 @@ enum Command {
         /// Skip the weakest-direction search.
         #[arg(long)]
         no_weakest: bool,
+    },
+    /// Validate scenario files and report every problem found in each.
+    Check {
+        #[arg(required = true)]
+        scenarios: Vec<PathBuf>,
     },
     /// Compare two force-displacement curves shape by shape (A is the reference). Each is a CSV
     /// file (u_mm, force_n[, contacts]), a recording X.mcap (its load cell) or X.mcap#static (the
@@ -177,19 +184,66 @@ fn run_pull(
             other => bail!("--contact-model: `{other}` is not rolling_discs or frictionless"),
         };
     }
+    // Ctrl-C / SIGTERM: the running pull stops, its recording is finished and marked incomplete.
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, Arc::clone(&stop))
+            .context("installing the signal handler")?;
+    }
     let req = PullRequest {
         directions_deg: (!directions.is_empty()).then_some(directions),
         out_dir: (!no_record).then_some(out),
         force,
         tolerances: tol,
+        stop: Some(stop),
     };
-    let report = run_pull_test(&scn, &req)?;
+    let report = match run_pull_test(&scn, &req) {
+        Ok(r) => r,
+        Err(
+            e @ PullError::Rig {
+                error: RigError::Interrupted { .. },
+                ..
+            },
+        ) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(130));
+        }
+        Err(e) => return Err(e.into()),
+    };
     if json {
         println!("{}", serde_json::to_string(&report.to_json())?);
     } else {
         print!("{}", report.to_table());
     }
     Ok(ExitCode::SUCCESS)
+}
+
+fn run_check(files: &[PathBuf]) -> Result<ExitCode> {
+    let mut bad = 0;
+    for f in files {
+        match Scenario::from_file(f) {
+            Ok(s) => println!(
+                "{}: ok: `{}`, N = {} phalanges, r_obj = {} mm, {} pull direction(s), rig {}",
+                f.display(),
+                s.name,
+                s.hand.phalanges(),
+                s.object_radius_m * 1e3,
+                s.pull.directions_deg.len(),
+                s.rig.contact_model.as_str()
+            ),
+            Err(e) => {
+                bad += 1;
+                let n = e.problems().len().max(1);
+                eprintln!("{e}");
+                eprintln!("{}: {n} problem(s)", f.display());
+            }
+        }
+    }
+    Ok(if bad == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
 }
 
 fn run_compare(reference: &str, test: &str, json: bool, tol: Tolerances) -> Result<ExitCode> {
@@ -248,6 +302,7 @@ fn main() -> ExitCode {
             csv,
             no_weakest,
         }) => run_static(&scenario, json, directions, csv, no_weakest),
+        Some(Command::Check { scenarios }) => run_check(&scenarios),
         Some(Command::Compare {
             reference,
             test,

@@ -15,6 +15,8 @@ use serde_json::{json, Value};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::PathBuf;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
 
 /// What to run.
 #[derive(Clone, Debug)]
@@ -26,6 +28,9 @@ pub struct PullRequest {
     /// Overwrite existing recordings.
     pub force: bool,
     pub tolerances: Tolerances,
+    /// Set (by a signal handler) to stop: the current run ends, its recording is finished and
+    /// marked incomplete.
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 /// One direction's result.
@@ -119,6 +124,7 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
             speed_m_per_s: s.pull.speed_m_per_s,
             max_travel_m: s.pull.max_travel_m,
             angle_rad,
+            stop: req.stop.as_deref(),
         };
         let mut recorder = match &req.out_dir {
             Some(dir) => {
@@ -148,6 +154,10 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
                 let recording = match recorder {
                     Some(r) => {
                         meta.insert("error".into(), error.to_string());
+                        meta.insert(
+                            "interrupted".into(),
+                            matches!(error, RigError::Interrupted { .. }).to_string(),
+                        );
                         Some(r.finish(meta, false)?)
                     }
                     None => None,

@@ -249,13 +249,20 @@ impl Checker<'_> {
         });
     }
 
-    /// A finite, strictly positive number.
+    /// A finite, strictly positive number no larger than a physical bound for its unit.
     fn positive(&mut self, v: &Spanned<f64>, key: &str) -> f64 {
         let x = *v.get_ref();
+        let max = max_for(key);
         if !x.is_finite() {
             self.push(v.span(), key, "must be a finite number");
         } else if x <= 0.0 {
             self.push(v.span(), key, "must be greater than zero");
+        } else if x > max {
+            self.push(
+                v.span(),
+                key,
+                format!("must be at most {max:e} (a bound for its unit)"),
+            );
         }
         x
     }
@@ -269,6 +276,22 @@ impl Checker<'_> {
             .enumerate()
             .map(|(i, x)| self.positive(x, &format!("{key}[{i}]")))
             .collect()
+    }
+}
+
+/// Upper bounds that keep every computation finite: 100 m for lengths, 1 MN for forces.
+fn max_for(key: &str) -> f64 {
+    let unit = key.split('[').next().unwrap_or(key);
+    if unit.ends_with("_mm") {
+        1e5
+    } else if unit.ends_with("_n") {
+        1e6
+    } else if unit.ends_with("_mm_per_s") {
+        1e4
+    } else if unit.ends_with("_hz") {
+        1e7
+    } else {
+        1e9
     }
 }
 
@@ -398,6 +421,15 @@ impl Scenario {
                         span
                     ),
                 );
+        }
+        if b.is_finite() && finger.is_finite() && b > 0.0 && finger > 0.0 && b >= finger {
+            ck.push(
+                h.half_palm_width_mm.span(),
+                "hand.half_palm_width_mm",
+                format!(
+                    "the fingers cannot reach the object at all: B = {b} mm is not less than the finger length L = {finger} mm, so straight fingers do not reach an object between them"
+                ),
+            );
         }
         let p = &raw.pull;
         if p.directions_deg.get_ref().is_empty() {

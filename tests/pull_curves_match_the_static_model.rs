@@ -18,6 +18,7 @@ fn pull(file: &str, model: ContactModel) -> PullReport {
         out_dir: None,
         force: false,
         tolerances: Tolerances::default(),
+        stop: None,
     };
     run_pull_test(&s, &req).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -167,6 +167,12 @@ pub enum RigError {
         n: usize,
         max: usize,
     },
+    #[error("scenario `{scenario}`: interrupted at t = {time_s:.3} s (u = {u_mm:.3} mm)")]
+    Interrupted {
+        scenario: String,
+        time_s: f64,
+        u_mm: f64,
+    },
     #[error("recording interrupted: {0}")]
     Sink(#[from] std::io::Error),
 }

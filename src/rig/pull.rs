@@ -6,6 +6,7 @@ use super::build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 use super::{RigError, RigSpec};
 use crate::hand::Hand;
 use crate::statics::{Policy, StaticModel, Vec2};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// One load-cell sample: the average over the simulation steps since the previous sample.
@@ -154,6 +155,8 @@ pub struct PullSetup<'a> {
     pub speed_m_per_s: f64,
     pub max_travel_m: f64,
     pub angle_rad: f64,
+    /// Set from outside (a signal handler) to stop the run early.
+    pub stop: Option<&'a AtomicBool>,
 }
 
 struct Watch<'a> {
@@ -233,6 +236,7 @@ pub fn run_pull(
     let mut rig = RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref());
     let mut steps: u64 = 0;
 
+    let stopped = || setup.stop.is_some_and(|s| s.load(Ordering::Relaxed));
     // Grasp phase: the object is free in the plane, damped so that it settles; the fingers close.
     rig.set_object_damping(20.0);
     rig.set_phalanx_damping(spec.phalanx_damping_per_s.max(5.0));
@@ -245,6 +249,13 @@ pub fn run_pull(
         t += dt;
         let (contacts, _) = rig.contacts();
         watch.check(&rig, t, 0.0, max_penetration(&contacts))?;
+        if stopped() {
+            return Err(RigError::Interrupted {
+                scenario: setup.scenario.to_string(),
+                time_s: t,
+                u_mm: 0.0,
+            });
+        }
         let speed = rig.object_speed();
         calm = if speed < spec.settle_speed_m_per_s {
             calm + dt
@@ -337,6 +348,13 @@ pub fn run_pull(
             continue;
         }
         next_sample += sample_period;
+        if stopped() {
+            return Err(RigError::Interrupted {
+                scenario: setup.scenario.to_string(),
+                time_s: grasp_time_s + tp,
+                u_mm: u_cmd * 1e3,
+            });
+        }
         let m = acc.5 as f64;
         let (contacts, palm) = rig.contacts();
         watch.check(&rig, grasp_time_s + tp, u_cmd, max_penetration(&contacts))?;

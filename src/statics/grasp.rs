@@ -101,7 +101,8 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         return Err(NoGrasp::OutOfReach);
     }
     let fscale = model.hand().force_scale_n();
-    let step = model.hand().finger_length_m() / 80.0;
+    // 2 mm for the paper's hands; never more than 10 000 points.
+    let step = (model.hand().finger_length_m() / 80.0).max((top - palm) / 1e4);
     let count = ((top - palm) / step).ceil() as usize;
     let mut prev: Option<HandState> = seed.copied();
     let mut first_unstable: Option<f64> = None;
