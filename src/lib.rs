@@ -8,6 +8,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod curve;
+pub mod figures;
 pub mod hand;
 pub mod pulltest;
 pub mod record;

@@ -4,6 +4,7 @@
 use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand};
 use handrig::curve::{compare, Curve, Tolerances};
+use handrig::figures::{figure_data, write_figures, FigureRequest};
 use handrig::pulltest::{run_pull_test, PullError, PullRequest};
 use handrig::report::{analyse, StaticRequest};
 use handrig::rig::{ContactModel, RigError};
@@ -94,6 +95,23 @@ enum Command {
         /// Skip the weakest-direction search.
         #[arg(long)]
         no_weakest: bool,
+    },
+    /// The paper's figures (Figs. 5-9 and F_h against W) as PNG and SVG.
+    Figures {
+        /// Scenario file (TOML); the built-in two-phalanx hand when omitted.
+        scenario: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "recordings/figures")]
+        out: PathBuf,
+        /// Measured 90° curves to overlay on Fig. 6 (CSV: `force_n` and `y_mm` or `u_mm`).
+        #[arg(long)]
+        measured: Vec<PathBuf>,
+        /// Work-field grid points per axis (Figs. 7 and 9).
+        #[arg(long, default_value_t = 200)]
+        grid: usize,
+        /// Skip the virtual rig's curve in Fig. 6.
+        #[arg(long)]
+        no_rig: bool,
     },
     /// Validate scenario files and report every problem found in each.
     Check {
@@ -218,6 +236,30 @@ fn run_pull(
     Ok(ExitCode::SUCCESS)
 }
 
+fn run_figures(
+    scenario: &Option<PathBuf>,
+    out: &std::path::Path,
+    measured: Vec<PathBuf>,
+    grid: usize,
+    no_rig: bool,
+) -> Result<ExitCode> {
+    let scn = load(scenario)?;
+    if !(2..=2000).contains(&grid) {
+        bail!("--grid: {grid} is not between 2 and 2000");
+    }
+    let req = FigureRequest {
+        field_nx: grid,
+        field_ny: grid,
+        measured,
+        rig: !no_rig,
+    };
+    let data = figure_data(&scn, &req)?;
+    for f in write_figures(&data, out)? {
+        println!("wrote {}", f.display());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn run_check(files: &[PathBuf]) -> Result<ExitCode> {
     let mut bad = 0;
     for f in files {
@@ -303,6 +345,13 @@ fn main() -> ExitCode {
             no_weakest,
         }) => run_static(&scenario, json, directions, csv, no_weakest),
         Some(Command::Check { scenarios }) => run_check(&scenarios),
+        Some(Command::Figures {
+            scenario,
+            out,
+            measured,
+            grid,
+            no_rig,
+        }) => run_figures(&scenario, &out, measured, grid, no_rig),
         Some(Command::Compare {
             reference,
             test,

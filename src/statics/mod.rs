@@ -2,6 +2,7 @@
 //! the resultant force and work field, grasp equilibrium and stability, the ability to grasp, the
 //! force-displacement curves and the ability to hold.
 
+pub mod field;
 pub mod finger;
 pub mod grasp;
 pub mod hold;
