@@ -2,6 +2,7 @@
 //! human table and the per-curve CSV files.
 
 use crate::scenario::Scenario;
+use crate::statics::field::pinch_equilibrium;
 use crate::statics::grasp::{find_grasp, radius_search, GraspOutcome, RadiusSearch};
 use crate::statics::hold::{
     hold_summary, weakest_direction, HoldCurve, HoldOptions, HoldSummary, WeakestDirection,
@@ -167,6 +168,15 @@ impl StaticAnalysis {
         });
         if let Err(e) = &self.grasp {
             grasp["no_grasp"] = json!(e.to_string());
+        }
+        if let Ok(g) = &self.grasp {
+            // The unstable pinch grasp: the saddle of the work field (Fig. 7).
+            grasp["pinch"] = match pinch_equilibrium(&self.model, g) {
+                Some(p) => {
+                    json!({"x_mm": mm(p.position.x), "y_mm": mm(p.position.y), "contacts": p.contacts_label()})
+                }
+                None => Value::Null,
+            };
         }
         let hold = match &self.hold {
             Some(h) => {
