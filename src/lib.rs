@@ -10,6 +10,7 @@
 pub mod curve;
 pub mod figures;
 pub mod hand;
+pub mod progress;
 pub mod pulltest;
 pub mod record;
 pub mod report;

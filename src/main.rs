@@ -14,6 +14,33 @@ use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
+/// indicatif bars on stderr; indicatif hides them when stderr is not a terminal.
+struct Bars(indicatif::MultiProgress);
+
+struct Bar(indicatif::ProgressBar);
+
+impl handrig::progress::Task for Bar {
+    fn inc(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+impl handrig::progress::Progress for Bars {
+    fn start(&self, task: &str, total: u64) -> Arc<dyn handrig::progress::Task> {
+        let pb = self.0.add(indicatif::ProgressBar::new(total));
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg:>18} [{bar:40}] {percent:>3}% {elapsed}")
+        {
+            pb.set_style(style.progress_chars("=> "));
+        }
+        pb.set_message(task.to_string());
+        Arc::new(Bar(pb))
+    }
+}
+
 #[derive(Parser)]
 #[command(
     name = "handrig",
@@ -21,6 +48,9 @@ use std::sync::Arc;
     about = "Virtual test rig for underactuated robotic hands (Kragten & Herder 2010). Without a command: the pull test of the built-in two-phalanx hand."
 )]
 struct Cli {
+    /// No progress bars.
+    #[arg(long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Option<Command>,
 }
@@ -307,6 +337,11 @@ fn run_compare(reference: &str, test: &str, json: bool, tol: Tolerances) -> Resu
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if !cli.quiet {
+        handrig::progress::install(Box::new(Bars(indicatif::MultiProgress::with_draw_target(
+            indicatif::ProgressDrawTarget::stderr(),
+        ))));
+    }
     let result = match cli.command {
         None => run_pull(
             &None,

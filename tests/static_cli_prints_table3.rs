@@ -20,6 +20,8 @@ fn handrig(args: &[&str]) -> (bool, String, String) {
 fn json_output_is_one_object_with_the_documented_keys() {
     let (ok, out, err) = handrig(&["static", "scenarios/two_phalanx.toml", "--json"]);
     assert!(ok, "{err}");
+    // No progress bar (or anything else) on stderr when it is not a terminal.
+    assert!(err.is_empty(), "stderr: {err}");
     assert_eq!(out.trim().lines().count(), 1, "exactly one JSON line");
     let v: Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["scenario"], "two_phalanx");

@@ -318,6 +318,11 @@ pub fn run_pull(
     let grasp_contacts = label(&touching, palm0.norm());
 
     // Pull phase.
+    let task = crate::progress::start(
+        &format!("pull {:.0}°", setup.angle_rad.to_degrees()),
+        (setup.max_travel_m * 1e4).ceil() as u64,
+    );
+    let mut shown = 0u64;
     let sample_period = 1.0 / spec.sample_rate_hz;
     let mut samples: Vec<RigSample> = Vec::new();
     let mut events = Vec::new();
@@ -401,6 +406,11 @@ pub fn run_pull(
             });
         }
         sink.sample(&s)?;
+        let tenths_mm = (u_cmd * 1e4) as u64;
+        if tenths_mm > shown {
+            task.inc(tenths_mm - shown);
+            shown = tenths_mm;
+        }
         let any = touching.iter().flatten().any(|&b| b);
         samples.push(s);
         if any {
@@ -417,6 +427,7 @@ pub fn run_pull(
             break RigEnd::MaxTravel;
         }
     };
+    task.finish();
     let u_snap_m = samples
         .windows(2)
         .find(|w| {

@@ -63,6 +63,15 @@ impl WorkField {
     }
 }
 
+/// Counts a row as done when dropped.
+struct Done<'a>(&'a dyn crate::progress::Task);
+
+impl Drop for Done<'_> {
+    fn drop(&mut self) {
+        self.0.inc(1);
+    }
+}
+
 fn key(s: &HandState) -> u64 {
     ((s.left.set.0 as u64) << 32) | s.right.set.0 as u64
 }
@@ -95,9 +104,11 @@ pub fn work_field(model: &StaticModel, grasp: &Grasp, grid: &Grid) -> WorkField 
             column[iy] = hint;
         }
     }
+    let task = crate::progress::start("work field", ny as u64);
     let rows: Vec<(Vec<f64>, Vec<u64>)> = (0..ny)
         .into_par_iter()
         .map(|iy| {
+            let _done = Done(&*task);
             let y = grid.y_m[iy];
             let mut w = vec![f64::NAN; nx];
             let mut c = vec![NO_CONTACTS; nx];
@@ -123,6 +134,7 @@ pub fn work_field(model: &StaticModel, grasp: &Grasp, grid: &Grid) -> WorkField 
             (w, c)
         })
         .collect();
+    task.finish();
     let mut work_j = Vec::with_capacity(nx * ny);
     let mut contacts = Vec::with_capacity(nx * ny);
     for (w, c) in rows {

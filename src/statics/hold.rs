@@ -610,7 +610,16 @@ pub fn weakest_direction(
 ) -> Option<WeakestDirection> {
     let f_h = |w: f64| hold_curve(model, grasp, w, opts).f_h_refined_n;
     // The directions are independent: sweep them in parallel (order and values deterministic).
-    let grid: Vec<(f64, f64)> = grid_rad.par_iter().map(|&w| (w, f_h(w))).collect();
+    let task = crate::progress::start("weakest direction", grid_rad.len() as u64);
+    let grid: Vec<(f64, f64)> = grid_rad
+        .par_iter()
+        .map(|&w| {
+            let r = (w, f_h(w));
+            task.inc(1);
+            r
+        })
+        .collect();
+    task.finish();
     let (i_min, &(w_min, f_min)) = grid
         .iter()
         .enumerate()
