@@ -27,6 +27,8 @@ fn request(out: Option<std::path::PathBuf>) -> PullRequest {
         force: true,
         tolerances: Tolerances::default(),
         stop: None,
+        rerun: false,
+        spawn: false,
     }
 }
 

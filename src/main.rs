@@ -97,6 +97,12 @@ enum Command {
         /// Record nothing.
         #[arg(long)]
         no_record: bool,
+        /// Write no Rerun recording (.rrd), only MCAP.
+        #[arg(long)]
+        no_rerun: bool,
+        /// Stream the pull live to a Rerun viewer (`rerun` on PATH).
+        #[arg(long)]
+        spawn: bool,
         /// Overwrite existing recordings instead of taking the next free name.
         #[arg(long)]
         force: bool,
@@ -218,6 +224,7 @@ fn run_pull(
     directions: Vec<f64>,
     out: PathBuf,
     no_record: bool,
+    (no_rerun, spawn): (bool, bool),
     force: bool,
     contact_model: Option<String>,
     json: bool,
@@ -244,7 +251,12 @@ fn run_pull(
         force,
         tolerances: tol,
         stop: Some(stop),
+        rerun: cfg!(feature = "rerun") && !no_rerun,
+        spawn,
     };
+    if spawn && !cfg!(feature = "rerun") {
+        bail!("--spawn: this handrig was built without the `rerun` feature");
+    }
     let report = match run_pull_test(&scn, &req) {
         Ok(r) => r,
         Err(
@@ -336,6 +348,10 @@ fn run_compare(reference: &str, test: &str, json: bool, tol: Tolerances) -> Resu
 }
 
 fn main() -> ExitCode {
+    // Rerun stamps wall-clock time on the blueprint unless told not to; set before any thread.
+    if std::env::var_os("RERUN_LOG_TIME").is_none() {
+        std::env::set_var("RERUN_LOG_TIME", "0");
+    }
     let cli = Cli::parse();
     if !cli.quiet {
         handrig::progress::install(Box::new(Bars(indicatif::MultiProgress::with_draw_target(
@@ -348,6 +364,7 @@ fn main() -> ExitCode {
             Vec::new(),
             PathBuf::from("recordings"),
             false,
+            (false, false),
             false,
             None,
             false,
@@ -358,6 +375,8 @@ fn main() -> ExitCode {
             directions,
             out,
             no_record,
+            no_rerun,
+            spawn,
             force,
             contact_model,
             json,
@@ -367,6 +386,7 @@ fn main() -> ExitCode {
             directions,
             out,
             no_record,
+            (no_rerun, spawn),
             force,
             contact_model,
             json,

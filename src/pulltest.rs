@@ -6,7 +6,7 @@ use crate::record::mcap::McapRecorder;
 use crate::record::RecordError;
 use crate::report::format_angle;
 use crate::rig::pull::PullSetup;
-use crate::rig::{run_pull, NoSink, RigError, RigRun, SampleSink};
+use crate::rig::{run_pull, RigError, RigRun, SampleSink};
 use crate::scenario::Scenario;
 use crate::statics::grasp::{find_grasp, Grasp, NoGrasp};
 use crate::statics::hold::{hold_curve, HoldCurve, HoldOptions};
@@ -31,6 +31,54 @@ pub struct PullRequest {
     /// Set (by a signal handler) to stop: the current run ends, its recording is finished and
     /// marked incomplete.
     pub stop: Option<Arc<AtomicBool>>,
+    /// Also write a Rerun recording (`.rrd`) beside the MCAP one (needs the `rerun` feature).
+    pub rerun: bool,
+    /// Also stream live to a spawned Rerun viewer.
+    pub spawn: bool,
+}
+
+/// Every recorder of one run.
+struct Recorders {
+    mcap: Option<McapRecorder>,
+    #[cfg(feature = "rerun")]
+    rrd: Option<crate::record::rerun::RrdRecorder>,
+}
+
+impl SampleSink for Recorders {
+    fn sample(&mut self, s: &crate::rig::RigSample) -> std::io::Result<()> {
+        if let Some(m) = self.mcap.as_mut() {
+            m.sample(s)?;
+        }
+        #[cfg(feature = "rerun")]
+        if let Some(r) = self.rrd.as_mut() {
+            r.sample(s)?;
+        }
+        Ok(())
+    }
+}
+
+impl Recorders {
+    /// Finish every recording; returns (MCAP path, RRD path).
+    fn finish(
+        self,
+        meta: BTreeMap<String, String>,
+        complete: bool,
+        status: &str,
+    ) -> Result<(Option<PathBuf>, Option<PathBuf>), RecordError> {
+        let _ = status;
+        let m = match self.mcap {
+            Some(m) => Some(m.finish(meta, complete)?),
+            None => None,
+        };
+        #[cfg(feature = "rerun")]
+        let r = match self.rrd {
+            Some(r) => Some(r.finish(complete, status)?),
+            None => None,
+        };
+        #[cfg(not(feature = "rerun"))]
+        let r = None;
+        Ok((m, r))
+    }
 }
 
 /// One direction's result.
@@ -43,6 +91,8 @@ pub struct PullResult {
     /// Distance between the rig's settled grasp and the static equilibrium (m).
     pub equilibrium_deviation_m: f64,
     pub recording: Option<PathBuf>,
+    /// The Rerun recording, when written.
+    pub rerun_recording: Option<PathBuf>,
 }
 
 /// A whole pull test.
@@ -126,42 +176,48 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
             angle_rad,
             stop: req.stop.as_deref(),
         };
-        let mut recorder = match &req.out_dir {
-            Some(dir) => {
-                let target = dir.join(format!("{}-w{}.mcap", s.name, format_angle(angle_deg)));
-                let mut r = McapRecorder::create(&target, req.force)?;
-                r.static_curve(&static_curve, s.pull.speed_m_per_s)
-                    .map_err(|source| RecordError::Io {
-                        path: target.clone(),
-                        source,
-                    })?;
-                Some(r)
+        let mut recorders = Recorders {
+            mcap: None,
+            #[cfg(feature = "rerun")]
+            rrd: None,
+        };
+        if let Some(dir) = &req.out_dir {
+            let stem = format!("{}-w{}", s.name, format_angle(angle_deg));
+            let target = dir.join(format!("{stem}.mcap"));
+            let mut r = McapRecorder::create(&target, req.force)?;
+            r.static_curve(&static_curve, s.pull.speed_m_per_s)
+                .map_err(|source| RecordError::Io {
+                    path: target.clone(),
+                    source,
+                })?;
+            recorders.mcap = Some(r);
+            #[cfg(feature = "rerun")]
+            if req.rerun || req.spawn {
+                let mut r = crate::record::rerun::RrdRecorder::create(
+                    &dir.join(format!("{stem}.rrd")),
+                    req.force,
+                    req.spawn,
+                    &stem,
+                    &s.hand,
+                    s.object_radius_m,
+                    angle_rad,
+                )?;
+                r.static_curve(&static_curve);
+                recorders.rrd = Some(r);
             }
-            None => None,
-        };
-        let result = {
-            let sink: &mut dyn SampleSink = match recorder.as_mut() {
-                Some(r) => r,
-                None => &mut NoSink,
-            };
-            run_pull(&setup, &s.rig, sink)
-        };
+        }
+        let result = run_pull(&setup, &s.rig, &mut recorders);
         let mut meta = metadata(s, angle_deg);
         meta.insert("static_end".into(), static_curve.end.as_str().into());
         let rig = match result {
             Ok(r) => r,
             Err(error) => {
-                let recording = match recorder {
-                    Some(r) => {
-                        meta.insert("error".into(), error.to_string());
-                        meta.insert(
-                            "interrupted".into(),
-                            matches!(error, RigError::Interrupted { .. }).to_string(),
-                        );
-                        Some(r.finish(meta, false)?)
-                    }
-                    None => None,
-                };
+                meta.insert("error".into(), error.to_string());
+                meta.insert(
+                    "interrupted".into(),
+                    matches!(error, RigError::Interrupted { .. }).to_string(),
+                );
+                let (recording, _) = recorders.finish(meta, false, &error.to_string())?;
                 return Err(PullError::Rig { error, recording });
             }
         };
@@ -171,22 +227,23 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
             &Curve::from_rig(&rig),
             &req.tolerances,
         );
-        let recording = match recorder {
-            Some(mut r) => {
-                r.events(&rig.events).map_err(|source| RecordError::Io {
-                    path: PathBuf::from(&s.name),
-                    source,
-                })?;
-                meta.insert("rig_f_h_n".into(), format!("{}", rig.f_h_n));
-                meta.insert(
-                    "static_f_h_refined_n".into(),
-                    format!("{}", static_curve.f_h_refined_n),
-                );
-                meta.insert("curves_agree".into(), comparison.pass.to_string());
-                Some(r.finish(meta, true)?)
-            }
-            None => None,
-        };
+        if let Some(m) = recorders.mcap.as_mut() {
+            m.events(&rig.events).map_err(|source| RecordError::Io {
+                path: PathBuf::from(&s.name),
+                source,
+            })?;
+        }
+        meta.insert("rig_f_h_n".into(), format!("{}", rig.f_h_n));
+        meta.insert(
+            "static_f_h_refined_n".into(),
+            format!("{}", static_curve.f_h_refined_n),
+        );
+        meta.insert("curves_agree".into(), comparison.pass.to_string());
+        let status = format!(
+            "rig F_h {:.4} N, static {:.4} N, curves agree: {}",
+            rig.f_h_n, static_curve.f_h_refined_n, comparison.pass
+        );
+        let (recording, rerun_recording) = recorders.finish(meta, true, &status)?;
         runs.push(PullResult {
             angle_deg,
             equilibrium_deviation_m: (rig.equilibrium - grasp.state.position).norm(),
@@ -194,6 +251,7 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
             static_curve,
             comparison,
             recording,
+            rerun_recording,
         });
     }
     Ok(PullReport {
@@ -252,6 +310,7 @@ impl PullReport {
                         "checks": c.checks,
                     },
                     "recording": r.recording.as_ref().map(|p| p.display().to_string()),
+                    "rerun_recording": r.rerun_recording.as_ref().map(|p| p.display().to_string()),
                     "timing": {
                         "wall_s": r.rig.wall_s,
                         "sim_s": r.rig.sim_s,
@@ -324,6 +383,14 @@ impl PullReport {
         for r in &self.runs {
             if let Some(p) = &r.recording {
                 let _ = writeln!(s, "recording: {}", p.display());
+            }
+            if let Some(p) = &r.rerun_recording {
+                let _ = writeln!(
+                    s,
+                    "recording: {} (open with `rerun {}`)",
+                    p.display(),
+                    p.display()
+                );
             }
         }
         s

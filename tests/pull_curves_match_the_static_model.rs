@@ -19,6 +19,8 @@ fn pull(file: &str, model: ContactModel) -> PullReport {
         force: false,
         tolerances: Tolerances::default(),
         stop: None,
+        rerun: false,
+        spawn: false,
     };
     run_pull_test(&s, &req).unwrap_or_else(|e| panic!("{e}"))
 }

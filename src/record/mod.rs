@@ -4,6 +4,8 @@
 //! an existing recording is never overwritten unless asked to.
 
 pub mod mcap;
+#[cfg(feature = "rerun")]
+pub mod rerun;
 
 use std::path::{Path, PathBuf};
 
@@ -29,6 +31,8 @@ pub enum RecordError {
     },
     #[error("{path}: not a handrig recording: {what}")]
     Format { path: PathBuf, what: String },
+    #[error("cannot start the Rerun viewer: {what}\n{hint}")]
+    Viewer { what: String, hint: String },
 }
 
 /// Move a finished temporary file to `target`: atomically and never over an existing file

@@ -1,0 +1,318 @@
+//! The Rerun recording of a pull test (`<scenario>-w<deg>.rrd`), for watching the rig move and
+//! the curves form: on a simulation-time timeline (`sim_time`) and a displacement timeline
+//! (`u_um`, displacement in micrometres: Rerun timelines are integers),
+//!
+//! - `rig/palm` (static), `rig/phalanges/L1..`, `rig/disc`, `rig/carriage`, `rig/contacts`,
+//!   `rig/contact_forces` (arrows, 10 mm per N), `rig/pull` (the pull direction), in mm with y up
+//!   (logged as −y: Rerun's 2D views point y down);
+//! - `plots/force/rig` and `plots/force/static` (the load cell and the static model's force at
+//!   the same displacement, one plot), `plots/contacts/L1..` (per-phalanx contact forces, like the
+//!   paper's Fig. 8);
+//! - `meta/status` (static text: complete or not, and why);
+//!
+//! with a blueprint that opens on the 2D rig view beside the two plots.
+
+use super::{publish, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
+use crate::hand::Hand;
+use crate::rig::{RigSample, SampleSink};
+use crate::statics::hold::HoldCurve;
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
+};
+use rerun::{
+    Arrows2D, Boxes2D, Color, Ellipses2D, LineStrips2D, Points2D, RecordingStream,
+    RecordingStreamBuilder, Scalars, SeriesLines, TextDocument,
+};
+use std::path::{Path, PathBuf};
+
+/// The Rerun SDK version the recordings are written with (the viewer must match).
+pub const RERUN_VERSION: &str = "0.36.3";
+
+/// The install hint printed when no viewer can be started.
+pub fn viewer_install_hint() -> String {
+    format!(
+        "install the matching Rerun viewer with `pip install rerun-sdk=={RERUN_VERSION}` or `cargo install rerun-cli --version {RERUN_VERSION} --locked`, so that `rerun` is on PATH"
+    )
+}
+
+fn rr_err(path: &Path, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Format {
+        path: path.to_path_buf(),
+        what: format!("Rerun: {e}"),
+    }
+}
+
+fn blueprint() -> Blueprint {
+    Blueprint::new(
+        Horizontal::new([
+            Spatial2DView::new("Rig").with_origin("rig").into(),
+            Vertical::new([
+                TimeSeriesView::new("Pull force: rig and static model")
+                    .with_origin("plots/force")
+                    .into(),
+                TimeSeriesView::new("Contact forces per phalanx")
+                    .with_origin("plots/contacts")
+                    .into(),
+            ])
+            .into(),
+        ])
+        .with_column_shares([0.55, 0.45]),
+    )
+    .with_auto_views(false)
+    .with_time_panel(TimePanel::new().with_timeline("sim_time"))
+}
+
+fn p(v: crate::statics::Vec2) -> [f32; 2] {
+    [(v.x * 1e3) as f32, -(v.y * 1e3) as f32]
+}
+
+/// Writes one pull test to `<dir>/<stem>.rrd` through a temporary file, and optionally streams
+/// it live to a spawned viewer.
+pub struct RrdRecorder {
+    streams: Vec<RecordingStream>,
+    tmp: PathBuf,
+    target: PathBuf,
+    force: bool,
+    hand: Hand,
+    radius_m: f64,
+    angle_rad: f64,
+    static_curve: Option<HoldCurve>,
+}
+
+impl RrdRecorder {
+    /// Start a recording published later as `target`; with `spawn`, also stream to a viewer.
+    pub fn create(
+        target: &Path,
+        force: bool,
+        spawn: bool,
+        id: &str,
+        hand: &Hand,
+        radius_m: f64,
+        angle_rad: f64,
+    ) -> Result<RrdRecorder, RecordError> {
+        let dir = target.parent().unwrap_or(Path::new("."));
+        std::fs::create_dir_all(dir).map_err(|source| RecordError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        let name = target
+            .file_name()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let builder = || {
+            RecordingStreamBuilder::new("handrig")
+                .recording_id(id)
+                .send_properties(false)
+                .batcher_config(rerun::log::ChunkBatcherConfig {
+                    flush_tick: std::time::Duration::MAX,
+                    flush_num_bytes: u64::MAX,
+                    flush_num_rows: 2048,
+                    ..rerun::log::ChunkBatcherConfig::DEFAULT
+                })
+        };
+        let mut streams = vec![builder().save(&tmp).map_err(|e| rr_err(&tmp, e))?];
+        if spawn {
+            let live = builder().spawn().map_err(|e| match e {
+                rerun::RecordingStreamError::SpawnViewer(err) => RecordError::Viewer {
+                    what: err.to_string(),
+                    hint: viewer_install_hint(),
+                },
+                other => rr_err(&tmp, other),
+            })?;
+            streams.push(live);
+        }
+        let r = RrdRecorder {
+            streams,
+            tmp,
+            target: target.to_path_buf(),
+            force,
+            hand: hand.clone(),
+            radius_m,
+            angle_rad,
+            static_curve: None,
+        };
+        for rec in &r.streams {
+            rec.set_log_time_enabled(false);
+            rec.set_log_tick_enabled(false);
+            blueprint()
+                .send(
+                    rec,
+                    BlueprintActivation {
+                        make_active: true,
+                        make_default: true,
+                    },
+                )
+                .map_err(|e| rr_err(&r.tmp, e))?;
+        }
+        r.log_static().map_err(|e| rr_err(&r.tmp, e))?;
+        Ok(r)
+    }
+
+    fn log_static(&self) -> rerun::RecordingStreamResult<()> {
+        let b = (self.hand.half_palm_width_m * 1e3) as f32;
+        let t = (self.hand.thickness_m * 1e3) as f32;
+        for rec in &self.streams {
+            rec.log_static(
+                "rig/palm",
+                &Boxes2D::from_centers_and_half_sizes([(0.0, 0.0)], [(b, t)])
+                    .with_colors([Color::from_rgb(150, 150, 150)]),
+            )?;
+            rec.log_static(
+                "plots/force/rig",
+                &SeriesLines::new()
+                    .with_names(["rig load cell"])
+                    .with_colors([Color::from_rgb(214, 39, 40)])
+                    .with_widths([2.0]),
+            )?;
+            rec.log_static(
+                "plots/force/static",
+                &SeriesLines::new()
+                    .with_names(["static model"])
+                    .with_colors([Color::from_rgb(31, 119, 180)])
+                    .with_widths([2.0]),
+            )?;
+            for side in ["L", "R"] {
+                for j in 1..=self.hand.phalanges() {
+                    rec.log_static(
+                        format!("plots/contacts/{side}{j}"),
+                        &SeriesLines::new().with_names([format!("{side}{j}")]),
+                    )?;
+                }
+            }
+            rec.log_static(
+                "meta/versions",
+                &TextDocument::new(format!(
+                    "handrig {HANDRIG_VERSION}, rapier2d {RAPIER_VERSION}, rerun {RERUN_VERSION}"
+                )),
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The static curve whose force is logged beside the load cell.
+    pub fn static_curve(&mut self, curve: &HoldCurve) {
+        self.static_curve = Some(curve.clone());
+    }
+
+    fn log_sample(&self, s: &RigSample) -> rerun::RecordingStreamResult<()> {
+        let n = self.hand.phalanges();
+        let t = self.hand.thickness_m;
+        // Phalanx outlines by forward kinematics from the joint angles.
+        let mut outlines = Vec::new();
+        for (fi, side) in [(0usize, "L"), (1, "R")] {
+            let sgn = if fi == 0 { -1.0 } else { 1.0 };
+            let mut joint = crate::statics::Vec2::new(sgn * self.hand.half_palm_width_m, 0.0);
+            let mut phi = 0.0;
+            for j in 0..n {
+                phi += s.angles_rad[fi][j];
+                let e = crate::statics::Vec2::new(sgn * phi.cos(), phi.sin());
+                let nrm = crate::statics::Vec2::new(-e.y * sgn, e.x * sgn);
+                let l = self.hand.phalanx_lengths_m[j];
+                let c = [
+                    joint - nrm * t,
+                    joint + e * l - nrm * t,
+                    joint + e * l + nrm * t,
+                    joint + nrm * t,
+                    joint - nrm * t,
+                ];
+                outlines.push((format!("rig/phalanges/{side}{}", j + 1), c.map(p).to_vec()));
+                joint += e * l;
+            }
+        }
+        let mut points = Vec::new();
+        let mut arrows = Vec::new();
+        for side in &s.contacts {
+            for c in side.iter().filter(|c| c.force_n > 0.0) {
+                points.push(p(c.point));
+                arrows.push([(c.force.x * 10.0) as f32, -(c.force.y * 10.0) as f32]);
+            }
+        }
+        let r = (self.radius_m * 1e3) as f32;
+        let eu = [
+            (self.angle_rad.cos() * 25.0) as f32,
+            -(self.angle_rad.sin() * 25.0) as f32,
+        ];
+        let static_f = self.static_curve.as_ref().and_then(|c| c.force_at(s.u_m));
+        for rec in &self.streams {
+            rec.set_duration_secs("sim_time", s.t_s);
+            rec.set_time_sequence("u_um", (s.u_m * 1e6).round() as i64);
+            for (path, outline) in &outlines {
+                rec.log(
+                    path.as_str(),
+                    &LineStrips2D::new([outline.clone()]).with_radii([0.4]),
+                )?;
+            }
+            rec.log(
+                "rig/disc",
+                &Ellipses2D::from_centers_and_half_sizes([p(s.object)], [(r, r)])
+                    .with_colors([Color::from_rgb(240, 200, 40)]),
+            )?;
+            rec.log(
+                "rig/carriage",
+                &Points2D::new([p(s.carriage)])
+                    .with_radii([2.0])
+                    .with_colors([Color::from_rgb(0, 0, 0)]),
+            )?;
+            rec.log(
+                "rig/contacts",
+                &Points2D::new(points.clone())
+                    .with_radii([1.5])
+                    .with_colors([Color::from_rgb(255, 0, 0)]),
+            )?;
+            rec.log(
+                "rig/contact_forces",
+                &Arrows2D::from_vectors(arrows.clone())
+                    .with_origins(points.clone())
+                    .with_colors([Color::from_rgb(255, 120, 0)]),
+            )?;
+            rec.log(
+                "rig/pull",
+                &Arrows2D::from_vectors([eu])
+                    .with_origins([p(s.carriage)])
+                    .with_colors([Color::from_rgb(0, 160, 0)])
+                    .with_labels(["pull"]),
+            )?;
+            rec.log("plots/force/rig", &Scalars::single(s.force_u_n))?;
+            if let Some(f) = static_f {
+                rec.log("plots/force/static", &Scalars::single(f))?;
+            }
+            for (fi, side) in [(0usize, "L"), (1, "R")] {
+                for (j, c) in s.contacts[fi].iter().enumerate() {
+                    rec.log(
+                        format!("plots/contacts/{side}{}", j + 1),
+                        &Scalars::single(c.force_n),
+                    )?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Finish the file (with `meta/status` saying whether it is complete) and publish it.
+    pub fn finish(self, complete: bool, status: &str) -> Result<PathBuf, RecordError> {
+        for rec in &self.streams {
+            rec.log_static(
+                "meta/status",
+                &TextDocument::new(format!("complete = {complete}\n{status}")),
+            )
+            .map_err(|e| rr_err(&self.tmp, e))?;
+            rec.flush_blocking().map_err(|e| rr_err(&self.tmp, e))?;
+        }
+        let RrdRecorder {
+            streams,
+            tmp,
+            target,
+            force,
+            ..
+        } = self;
+        drop(streams); // dropping the last handle writes the file's footer
+        publish(&tmp, &target, force)
+    }
+}
+
+impl SampleSink for RrdRecorder {
+    fn sample(&mut self, s: &RigSample) -> std::io::Result<()> {
+        self.log_sample(s).map_err(std::io::Error::other)
+    }
+}
