@@ -167,15 +167,7 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
     for angle_deg in dirs {
         let angle_rad = angle_deg.to_radians();
         let static_curve = comparison_curve(&model, &grasp, s, angle_rad);
-        let setup = PullSetup {
-            scenario: &s.name,
-            hand: &s.hand,
-            radius_m: s.object_radius_m,
-            speed_m_per_s: s.pull.speed_m_per_s,
-            max_travel_m: s.pull.max_travel_m,
-            angle_rad,
-            stop: req.stop.as_deref(),
-        };
+        let setup = PullSetup::for_scenario(s, angle_rad, req.stop.as_deref());
         let mut recorders = Recorders {
             mcap: None,
             #[cfg(feature = "rerun")]

@@ -160,15 +160,7 @@ pub fn figure_data(s: &Scenario, req: &FigureRequest) -> Result<FigureData, Figu
             .collect(),
     ));
     if req.rig {
-        let setup = PullSetup {
-            scenario: &s.name,
-            hand: &s.hand,
-            radius_m: s.object_radius_m,
-            speed_m_per_s: s.pull.speed_m_per_s,
-            max_travel_m: s.pull.max_travel_m,
-            angle_rad: std::f64::consts::FRAC_PI_2,
-            stop: None,
-        };
+        let setup = PullSetup::for_scenario(s, std::f64::consts::FRAC_PI_2, None);
         let run =
             run_pull(&setup, &s.rig, &mut NoSink).map_err(|e| FigureError::Data(e.to_string()))?;
         fig6.push((

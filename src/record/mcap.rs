@@ -13,7 +13,7 @@
 //! and a metadata record `handrig` with the scenario text, the versions, the settings and
 //! whether the recording is complete.
 
-use super::{publish, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
+use super::{publish, temp_path, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
 use crate::rig::{RigEvent, RigSample, SampleSink};
 use crate::statics::hold::HoldCurve;
 use mcap::records::{MessageHeader, Metadata};
@@ -190,16 +190,7 @@ pub struct McapRecorder {
 impl McapRecorder {
     /// Start a recording that will be published as `target` (see [`publish`]).
     pub fn create(target: &Path, force: bool) -> Result<McapRecorder, RecordError> {
-        let dir = target.parent().unwrap_or(Path::new("."));
-        std::fs::create_dir_all(dir).map_err(|source| RecordError::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let name = target
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let tmp = temp_path(target)?;
         let file = File::create(&tmp).map_err(|source| RecordError::Io {
             path: tmp.clone(),
             source,

@@ -35,6 +35,22 @@ pub enum RecordError {
     Viewer { what: String, hint: String },
 }
 
+/// The temporary name a recording is written under until it is published as `target`: hidden,
+/// in the same folder (so the final link or rename stays on one file system), per process. The
+/// folder is created if needed.
+pub fn temp_path(target: &Path) -> Result<PathBuf, RecordError> {
+    let dir = target.parent().unwrap_or(Path::new("."));
+    std::fs::create_dir_all(dir).map_err(|source| RecordError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })?;
+    let name = target
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Ok(dir.join(format!(".{name}.{}.tmp", std::process::id())))
+}
+
 /// Move a finished temporary file to `target`: atomically and never over an existing file
 /// unless `force`; otherwise the next free name `<stem>.<k>.<ext>` is taken. Returns the path.
 pub fn publish(tmp: &Path, target: &Path, force: bool) -> Result<PathBuf, RecordError> {

@@ -12,7 +12,7 @@
 //!
 //! with a blueprint that opens on the 2D rig view beside the two plots.
 
-use super::{publish, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
+use super::{publish, temp_path, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
 use crate::hand::Hand;
 use crate::rig::{RigSample, SampleSink};
 use crate::statics::hold::HoldCurve;
@@ -90,16 +90,7 @@ impl RrdRecorder {
         radius_m: f64,
         angle_rad: f64,
     ) -> Result<RrdRecorder, RecordError> {
-        let dir = target.parent().unwrap_or(Path::new("."));
-        std::fs::create_dir_all(dir).map_err(|source| RecordError::Io {
-            path: dir.to_path_buf(),
-            source,
-        })?;
-        let name = target
-            .file_name()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+        let tmp = temp_path(target)?;
         let builder = || {
             RecordingStreamBuilder::new("handrig")
                 .recording_id(id)

@@ -159,6 +159,25 @@ pub struct PullSetup<'a> {
     pub stop: Option<&'a AtomicBool>,
 }
 
+impl<'a> PullSetup<'a> {
+    /// The pull of scenario `s` along W = `angle_rad`.
+    pub fn for_scenario(
+        s: &'a crate::scenario::Scenario,
+        angle_rad: f64,
+        stop: Option<&'a AtomicBool>,
+    ) -> PullSetup<'a> {
+        PullSetup {
+            scenario: &s.name,
+            hand: &s.hand,
+            radius_m: s.object_radius_m,
+            speed_m_per_s: s.pull.speed_m_per_s,
+            max_travel_m: s.pull.max_travel_m,
+            angle_rad,
+            stop,
+        }
+    }
+}
+
 struct Watch<'a> {
     scenario: &'a str,
     spec: &'a RigSpec,
