@@ -141,6 +141,16 @@ impl Curve {
             });
         }
         let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
+        Curve::from_csv(&text, spec, "u_mm")
+    }
+
+    /// A curve from CSV text whose displacement column is `x_column` (e.g. `u_mm`, or `y_mm` for
+    /// a measured curve against the object position); `source` names it in errors.
+    pub fn from_csv(text: &str, source: &str, x_column: &str) -> Result<Curve, CurveError> {
+        let err = |what: String| CurveError::Read {
+            path: source.to_string(),
+            what,
+        };
         let mut lines = text
             .lines()
             .enumerate()
@@ -148,7 +158,7 @@ impl Curve {
         let (_, header) = lines.next().ok_or_else(|| err("empty file".into()))?;
         let cols: Vec<&str> = header.split(',').map(str::trim).collect();
         let find = |names: &[&str]| cols.iter().position(|c| names.contains(c));
-        let iu = find(&["u_mm"]).ok_or_else(|| err("no `u_mm` column".into()))?;
+        let iu = find(&[x_column]).ok_or_else(|| err(format!("no `{x_column}` column")))?;
         let iforce = find(&["force_n", "force_u_n"])
             .ok_or_else(|| err("no `force_n` (or `force_u_n`) column".into()))?;
         let ic = find(&["contacts"]);
@@ -162,7 +172,7 @@ impl Curve {
                     .ok_or_else(|| err(format!("line {}: `{name}` is not a finite number", ln + 1)))
             };
             points.push(CurvePoint {
-                u_mm: num(iu, "u_mm")?,
+                u_mm: num(iu, x_column)?,
                 force_n: num(iforce, cols[iforce])?,
                 contacts: ic.and_then(|i| f.get(i)).map(|s| s.to_string()),
             });
@@ -171,10 +181,10 @@ impl Curve {
             return Err(err("fewer than two points".into()));
         }
         if points.windows(2).any(|w| w[1].u_mm < w[0].u_mm) {
-            return Err(err("u_mm must not decrease".into()));
+            return Err(err(format!("{x_column} must not decrease")));
         }
         Ok(Curve {
-            source: spec.to_string(),
+            source: source.to_string(),
             points,
             end_reason: None,
         })
@@ -182,22 +192,7 @@ impl Curve {
 
     /// Linear interpolation of the force at `u_mm`; `None` outside the curve.
     pub fn force_at(&self, u_mm: f64) -> Option<f64> {
-        let p = &self.points;
-        if p.is_empty() || u_mm < p[0].u_mm || u_mm > p[p.len() - 1].u_mm {
-            return None;
-        }
-        let i = p.partition_point(|q| q.u_mm <= u_mm);
-        if i == 0 {
-            return Some(p[0].force_n);
-        }
-        if i >= p.len() {
-            return Some(p[p.len() - 1].force_n);
-        }
-        let (a, b) = (&p[i - 1], &p[i]);
-        if b.u_mm <= a.u_mm {
-            return Some(b.force_n);
-        }
-        Some(a.force_n + (u_mm - a.u_mm) / (b.u_mm - a.u_mm) * (b.force_n - a.force_n))
+        crate::statics::roots::interpolate(&self.points, u_mm, |p| (p.u_mm, p.force_n))
     }
 
     /// The last displacement (mm).

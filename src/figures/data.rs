@@ -62,22 +62,17 @@ fn read_measured(path: &PathBuf, y_grasp_mm: f64) -> Result<Series, FigureError>
         .map_err(|e| FigureError::Data(format!("{}: {e}", path.display())))?;
     let header = text.lines().next().unwrap_or("");
     let has_y = header.split(',').any(|c| c.trim() == "y_mm");
-    let pts: Vec<(f64, f64)> = if has_y {
-        let body = text.replacen("y_mm", "u_mm", 1);
-        let tmp = std::env::temp_dir().join(format!("handrig-measured-{}.csv", std::process::id()));
-        std::fs::write(&tmp, body).map_err(|e| FigureError::Data(e.to_string()))?;
-        let c = Curve::from_path(tmp.to_str().unwrap_or_default())
-            .map_err(|e| FigureError::Data(format!("{}: {e}", path.display())))?;
-        let _ = std::fs::remove_file(&tmp);
-        c.points.iter().map(|p| (p.u_mm, p.force_n)).collect()
-    } else {
-        let c = Curve::from_path(path.to_str().unwrap_or_default())
-            .map_err(|e| FigureError::Data(e.to_string()))?;
-        c.points
-            .iter()
-            .map(|p| (y_grasp_mm + p.u_mm, p.force_n))
-            .collect()
-    };
+    let source = path.display().to_string();
+    let column = if has_y { "y_mm" } else { "u_mm" };
+    let c =
+        Curve::from_csv(&text, &source, column).map_err(|e| FigureError::Data(e.to_string()))?;
+    // Against the object position, as the paper plots it.
+    let offset = if has_y { 0.0 } else { y_grasp_mm };
+    let pts: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .map(|p| (offset + p.u_mm, p.force_n))
+        .collect();
     let name = path
         .file_stem()
         .map(|s| format!("measured {}", s.to_string_lossy()))

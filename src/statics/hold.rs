@@ -143,23 +143,7 @@ impl HoldCurve {
     /// The force at displacement `u_m`, linearly interpolated between the curve's points; `None`
     /// outside [0, u_end].
     pub fn force_at(&self, u_m: f64) -> Option<f64> {
-        let pts = &self.points;
-        if u_m < pts.first()?.u_m || u_m > pts.last()?.u_m {
-            return None;
-        }
-        let i = pts.partition_point(|p| p.u_m <= u_m);
-        if i == 0 {
-            return Some(pts[0].force_n);
-        }
-        if i >= pts.len() {
-            return Some(pts[pts.len() - 1].force_n);
-        }
-        let (a, b) = (&pts[i - 1], &pts[i]);
-        if b.u_m - a.u_m <= 0.0 {
-            return Some(b.force_n);
-        }
-        let s = (u_m - a.u_m) / (b.u_m - a.u_m);
-        Some(a.force_n + s * (b.force_n - a.force_n))
+        super::roots::interpolate(&self.points, u_m, |p| (p.u_m, p.force_n))
     }
 }
 

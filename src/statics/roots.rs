@@ -95,6 +95,28 @@ where
     Some(if fc > fd { (c, fc) } else { (d, fd) })
 }
 
+/// Linear interpolation at `x` of points sorted by x, each read as (x, y) by `xy`; `None`
+/// outside [first x, last x].
+pub fn interpolate<T>(points: &[T], x: f64, xy: impl Fn(&T) -> (f64, f64)) -> Option<f64> {
+    let (x0, y0) = xy(points.first()?);
+    let (x1, y1) = xy(points.last()?);
+    if x < x0 || x > x1 {
+        return None;
+    }
+    let i = points.partition_point(|p| xy(p).0 <= x);
+    if i == 0 {
+        return Some(y0);
+    }
+    if i >= points.len() {
+        return Some(y1);
+    }
+    let ((xa, ya), (xb, yb)) = (xy(&points[i - 1]), xy(&points[i]));
+    if xb <= xa {
+        return Some(yb);
+    }
+    Some(ya + (x - xa) / (xb - xa) * (yb - ya))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
