@@ -39,7 +39,7 @@ pub struct PhalanxContact {
 pub struct RigWorld {
     pub world: PhysicsWorld,
     n: usize,
-    /// [finger][phalanx]: finger 0 = left, 1 = right.
+    /// `[finger][phalanx]`: finger 0 = left, 1 = right.
     phalanges: Vec<Vec<RigidBodyHandle>>,
     collider_to_phalanx: HashMap<ColliderHandle, (usize, usize)>,
     /// The body the carriage holds (the axle, or the single disc).
@@ -360,7 +360,7 @@ impl RigWorld {
         None
     }
 
-    /// Contacts of every phalanx with the object: [finger][phalanx], and whether the object
+    /// Contacts of every phalanx with the object, `[finger][phalanx]`, and whether the object
     /// touches the palm (force on the object, N).
     pub fn contacts(&self) -> (Vec<Vec<PhalanxContact>>, Vec2) {
         let dt = self.world.integration_parameters.dt as f64;
