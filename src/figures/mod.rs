@@ -7,6 +7,7 @@
 //! PNG text renders on a bare machine.
 
 use crate::statics::field::{Grid, WorkField, NO_CONTACTS};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
@@ -86,16 +87,19 @@ fn bounds(points: impl Iterator<Item = (f64, f64)>) -> (f64, f64, f64, f64) {
 /// A labelled polyline.
 pub type Series = (String, Vec<(f64, f64)>);
 
-fn line_chart<DB: DrawingBackend>(
-    root: &DrawingArea<DB, Shift>,
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// A white figure with a title, axes over [x0, x1] × [y0, y1] and their labels.
+#[allow(clippy::too_many_arguments)]
+fn axes<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
     title: &str,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
     xlabel: &str,
     ylabel: &str,
-    lines: &[Series],
-    markers: &[(f64, f64, String)],
-) -> DrawResult {
+) -> Result<Chart<'a, DB>, String> {
     root.fill(&WHITE).map_err(e2s)?;
-    let (x0, x1, y0, y1) = bounds(lines.iter().flat_map(|(_, p)| p.iter().copied()));
     let mut chart = ChartBuilder::on(root)
         .caption(title, ("sans-serif", 24))
         .margin(15)
@@ -110,6 +114,36 @@ fn line_chart<DB: DrawingBackend>(
         .label_style(("sans-serif", 16))
         .draw()
         .map_err(e2s)?;
+    Ok(chart)
+}
+
+/// The legend of the labelled series, then the figure is written out.
+fn finish<'a, DB: DrawingBackend + 'a>(
+    root: &'a DrawingArea<DB, Shift>,
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> DrawResult {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 16))
+        .position(position)
+        .draw()
+        .map_err(e2s)?;
+    root.present().map_err(e2s)
+}
+
+fn line_chart<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    xlabel: &str,
+    ylabel: &str,
+    lines: &[Series],
+    markers: &[(f64, f64, String)],
+) -> DrawResult {
+    let (x0, x1, y0, y1) = bounds(lines.iter().flat_map(|(_, p)| p.iter().copied()));
+    let mut chart = axes(root, title, (x0, x1), (y0, y1), xlabel, ylabel)?;
     if y0 < 0.0 && y1 > 0.0 {
         chart
             .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.mix(0.3)))
@@ -139,15 +173,7 @@ fn line_chart<DB: DrawingBackend>(
                 .map_err(e2s)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(e2s)?;
-    root.present().map_err(e2s)
+    finish(root, &mut chart, SeriesLabelPosition::UpperRight)
 }
 
 /// Contour segments of `field` at `level` (marching squares; NaN cells are skipped).
@@ -228,25 +254,16 @@ fn field_chart<DB: DrawingBackend>(
     d: &FigureData,
     contours: bool,
 ) -> DrawResult {
-    root.fill(&WHITE).map_err(e2s)?;
     let f = &d.field;
     let mm = |v: &[f64]| -> (f64, f64) { (v[0] * 1e3, v[v.len() - 1] * 1e3) };
-    let (x0, x1) = mm(&f.grid.x_m);
-    let (y0, y1) = mm(&f.grid.y_m);
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(e2s)?;
-    chart
-        .configure_mesh()
-        .x_desc("X_obj (mm)")
-        .y_desc("Y_obj (mm)")
-        .label_style(("sans-serif", 16))
-        .draw()
-        .map_err(e2s)?;
+    let mut chart = axes(
+        root,
+        title,
+        mm(&f.grid.x_m),
+        mm(&f.grid.y_m),
+        "X_obj (mm)",
+        "Y_obj (mm)",
+    )?;
     let grid: &Grid = &f.grid;
     if contours {
         // Shade the work (clipped at the 90th percentile), then contour lines.
@@ -330,15 +347,7 @@ fn field_chart<DB: DrawingBackend>(
             .label("pinch grasp (saddle)")
             .legend(|(x, y)| Circle::new((x + 10, y), 6, RED.stroke_width(3)));
     }
-    chart
-        .configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 16))
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(e2s)?;
-    root.present().map_err(e2s)
+    finish(root, &mut chart, SeriesLabelPosition::UpperLeft)
 }
 
 /// One figure: its file stem and how to draw it.

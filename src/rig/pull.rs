@@ -5,7 +5,7 @@
 use super::build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 use super::{RigError, RigSpec};
 use crate::hand::Hand;
-use crate::statics::{Policy, StaticModel, Vec2};
+use crate::statics::{ContactSet, Policy, StaticModel, Vec2};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
@@ -37,24 +37,27 @@ pub struct RigSample {
 impl RigSample {
     /// Touching phalanges as in the static model, e.g. "L12/R12".
     pub fn contacts_label(&self) -> String {
-        let part = |t: &Vec<bool>| -> String {
-            let n = t.len();
-            let v: Vec<String> = (0..n)
-                .filter(|&j| t[j])
-                .map(|j| (j + 1).to_string())
-                .collect();
-            if n >= 10 {
-                v.join(",")
-            } else {
-                v.concat()
-            }
-        };
-        let mut s = format!("L{}/R{}", part(&self.touching[0]), part(&self.touching[1]));
-        if self.palm_force_n > 0.0 {
-            s.push_str("/P");
-        }
-        s
+        touch_label(&self.touching, self.palm_force_n)
     }
+}
+
+/// The static model's contact label ([`ContactSet::label`]) of the rig's touching phalanges,
+/// with "/P" when the palm pushes on the object.
+fn touch_label(touching: &[Vec<bool>; 2], palm_force_n: f64) -> String {
+    let set = |t: &Vec<bool>| {
+        ContactSet(
+            t.iter()
+                .enumerate()
+                .filter(|(_, &on)| on)
+                .fold(0, |bits, (j, _)| bits | 1 << j),
+        )
+        .label(t.len())
+    };
+    let mut s = format!("L{}/R{}", set(&touching[0]), set(&touching[1]));
+    if palm_force_n > 0.0 {
+        s.push_str("/P");
+    }
+    s
 }
 
 /// A change of the touching phalanges during the pull.
@@ -318,23 +321,7 @@ pub fn run_pull(
     let (c0, palm0) = rig.contacts();
     let mut touching: [Vec<bool>; 2] =
         [0, 1].map(|f| c0[f].iter().map(|c| c.force_n > on).collect());
-    let label = |touching: &[Vec<bool>; 2], palm: f64| {
-        RigSample {
-            t_s: 0.0,
-            u_m: 0.0,
-            v_m: 0.0,
-            force_u_n: 0.0,
-            force_v_n: 0.0,
-            object: Vec2::zeros(),
-            carriage: Vec2::zeros(),
-            angles_rad: [vec![], vec![]],
-            contacts: [vec![], vec![]],
-            touching: touching.clone(),
-            palm_force_n: palm,
-        }
-        .contacts_label()
-    };
-    let grasp_contacts = label(&touching, palm0.norm());
+    let grasp_contacts = touch_label(&touching, palm0.norm());
 
     // Pull phase.
     let task = crate::progress::start(
@@ -382,7 +369,7 @@ pub fn run_pull(
         let m = acc.5 as f64;
         let (contacts, palm) = rig.contacts();
         watch.check(&rig, grasp_time_s + tp, u_cmd, max_penetration(&contacts))?;
-        let before = label(&touching, 0.0);
+        let before = touch_label(&touching, 0.0);
         let mut changes = Vec::new();
         for fi in 0..2 {
             for j in 0..n {
@@ -420,7 +407,7 @@ pub fn run_pull(
                 u_m: s.u_m,
                 force_n: s.force_u_n,
                 before,
-                after: label(&touching, 0.0),
+                after: touch_label(&touching, 0.0),
                 changes,
             });
         }
