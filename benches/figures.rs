@@ -2,12 +2,16 @@
 //! the 2-core machine, in parallel): the field for both paper hands, and all figures' data and
 //! drawing for the two-phalanx hand.
 
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use handrig::figures::{figure_data, write_figures, FigureRequest};
-use handrig::scenario::Scenario;
+use handrig::progress::Silent;
 use handrig::statics::field::{work_field, Grid};
 use handrig::statics::grasp::find_grasp;
 use handrig::statics::StaticModel;
+use handrig::Scenario;
 use std::path::Path;
 use std::time::Duration;
 
@@ -19,7 +23,9 @@ fn benches(c: &mut Criterion) {
         let model = StaticModel::new(&s.hand, s.object_radius_m);
         let grasp = find_grasp(&model).unwrap();
         let grid = Grid::for_model(&model, 200, 200);
-        g.bench_function(name, |b| b.iter(|| work_field(&model, &grasp, &grid)));
+        g.bench_function(name, |b| {
+            b.iter(|| work_field(&model, &grasp, &grid, &Silent))
+        });
     }
     g.finish();
     let mut g = c.benchmark_group("figures");

@@ -5,11 +5,14 @@
 //!
 //! After the criterion groups, a table of accuracy against the time step is printed.
 
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
 use handrig::curve::Tolerances;
-use handrig::pulltest::{run_pull_test, PullRequest};
-use handrig::rig::ContactModel;
-use handrig::scenario::Scenario;
+use handrig::pulltest::{run_pull_test, PullRequest, RerunOutput};
+use handrig::ContactModel;
+use handrig::Scenario;
 use std::time::Duration;
 
 fn config(model: ContactModel, dt_ms: Option<f64>, substeps: usize) -> Scenario {
@@ -26,9 +29,8 @@ fn request(out: Option<std::path::PathBuf>) -> PullRequest {
         out_dir: out,
         force: true,
         tolerances: Tolerances::default(),
-        stop: None,
-        rerun: false,
-        spawn: false,
+        rerun: RerunOutput::None,
+        ..PullRequest::default()
     }
 }
 
@@ -86,7 +88,7 @@ fn timestep_table(_c: &mut Criterion) {
                         last = Some(r);
                     }
                     Err(e) => {
-                        eprintln!("{:<14} {dt:>5} {sub:>4}   {e}", model.as_str());
+                        eprintln!("{model:<14} {dt:>5} {sub:>4}   {e}");
                         break;
                     }
                 }
@@ -97,7 +99,7 @@ fn timestep_table(_c: &mut Criterion) {
             let run = &r.runs[0];
             eprintln!(
                 "{:<14} {dt:>5} {sub:>4}  {:+7.3}%  {:5.3}%  {:>5}  {:>6}  {:7.3}  {:7.2}  {:7.0}",
-                model.as_str(),
+                model,
                 100.0 * run.comparison.peak_rel,
                 100.0 * run.comparison.rms_rel,
                 run.comparison.pass,

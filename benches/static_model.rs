@@ -2,12 +2,17 @@
 //! (a) one finger-configuration solve, (b) the full Table 3 for both paper hands (< 50 ms),
 //! (c) the weakest-direction search over 1°..179° (< 1 s).
 
+// criterion's macros generate undocumented public functions.
+#![allow(missing_docs)]
+
 use criterion::{criterion_group, criterion_main, Criterion};
-use handrig::report::{hold_options, weakest_grid_rad};
-use handrig::scenario::Scenario;
+use handrig::progress::Silent;
 use handrig::statics::grasp::{find_grasp, radius_search};
 use handrig::statics::hold::{hold_summary, weakest_direction};
-use handrig::statics::{Policy, StaticModel, Vec2};
+use handrig::statics::{weakest_grid_rad, HoldOptions};
+use handrig::statics::{Policy, StaticModel};
+use handrig::Scenario;
+use handrig::Vec2;
 use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
@@ -26,7 +31,7 @@ fn table3(s: &Scenario) -> (f64, f64) {
         .iter()
         .map(|d| d.to_radians())
         .collect();
-    let h = hold_summary(&model, &g, &dirs, &hold_options(s));
+    let h = hold_summary(&model, &g, &dirs, &HoldOptions::for_scenario(s));
     (r.q_grasp, h.q_hold)
 }
 
@@ -70,10 +75,12 @@ fn benches(c: &mut Criterion) {
     for s in [&two, &three] {
         let model = StaticModel::new(&s.hand, s.object_radius_m);
         let g = find_grasp(&model).unwrap();
-        let grid = weakest_grid_rad(s);
-        let opts = hold_options(s);
+        let grid = weakest_grid_rad(&s.analysis);
+        let opts = HoldOptions::for_scenario(s);
         group.bench_function(s.name.as_str(), |b| {
-            b.iter(|| weakest_direction(&model, &g, &grid, 1e-4f64.to_radians(), &opts).unwrap())
+            b.iter(|| {
+                weakest_direction(&model, &g, &grid, 1e-4f64.to_radians(), &opts, &Silent).unwrap()
+            })
         });
     }
     group.finish();

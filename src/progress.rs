@@ -1,7 +1,8 @@
-//! Progress of long work (pulls, work fields, direction sweeps), reported to whatever the
-//! program installs (the CLI shows indicatif bars on a terminal); nothing by default.
+//! Progress of long work (pulls, work fields, direction sweeps), reported to whatever the caller
+//! passes in: the CLI passes indicatif bars, a library user passes [`Silent`] (the default of
+//! every request) or their own display. The numerics never reach for a global.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::Arc;
 
 /// Something that shows progress. Implementations must be cheap and thread-safe.
 pub trait Progress: Send + Sync {
@@ -17,24 +18,25 @@ pub trait Task: Send + Sync {
     fn finish(&self);
 }
 
-struct Silent;
+/// Shows nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Silent;
 
 impl Task for Silent {
     fn inc(&self, _n: u64) {}
     fn finish(&self) {}
 }
 
-static SINK: OnceLock<Box<dyn Progress>> = OnceLock::new();
-
-/// Install the progress display (once per process).
-pub fn install(p: Box<dyn Progress>) {
-    let _ = SINK.set(p);
+impl Progress for Silent {
+    fn start(&self, _task: &str, _total: u64) -> Arc<dyn Task> {
+        Arc::new(Silent)
+    }
 }
 
-/// Start a task; a silent one when nothing is installed.
-pub fn start(task: &str, total: u64) -> Arc<dyn Task> {
-    match SINK.get() {
-        Some(p) => p.start(task, total),
-        None => Arc::new(Silent),
-    }
+/// A shared handle to a progress display, for requests that are cloned and sent across threads.
+pub type SharedProgress = Arc<dyn Progress>;
+
+/// The silent display as a shared handle: the default of every request.
+pub fn silent() -> SharedProgress {
+    Arc::new(Silent)
 }

@@ -1,95 +1,106 @@
-//! A virtual EURON-style pull test of a scenario: for each direction, the rig's pull, the static
-//! curve for the same direction, their comparison, and the recording.
+//! A virtual EURON-style pull test of a scenario, the orchestrator of the rig's side: for each
+//! direction the stages are **static curve** (the comparison's reference), **recorders**,
+//! **rig pull**, **comparison**, **finish** (the recordings' metadata and publication).
 
 use crate::curve::{compare, Comparison, Curve, Tolerances};
+use crate::model::{ContactModel, Scenario};
+use crate::progress::{silent, SharedProgress};
 use crate::record::mcap::McapRecorder;
-use crate::record::RecordError;
-use crate::report::format_angle;
-use crate::rig::pull::PullSetup;
-use crate::rig::{run_pull, RigError, RigRun, SampleSink};
-use crate::scenario::Scenario;
-use crate::statics::grasp::{find_grasp, Grasp, NoGrasp};
-use crate::statics::hold::{hold_curve, HoldCurve, HoldOptions};
-use crate::statics::StaticModel;
-use serde_json::{json, Value};
+use crate::record::{Format, Outcome, Published, RecordError, Recorder, Recorders};
+use crate::rig::{run_pull, PullSetup, RigError, RigRun};
+use crate::statics::{find_grasp, hold_curve, Grasp, HoldCurve, HoldOptions, NoGrasp, StaticModel};
 use std::collections::BTreeMap;
-use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
+/// The static curve is sampled this finely for the comparison (m), so that linear
+/// interpolation between its points (which include every contact event exactly) is accurate to
+/// ~1e-4 N.
+pub const COMPARISON_SAMPLE_STEP_M: f64 = 2.5e-4;
+
 /// What to run.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct PullRequest {
     /// Directions (degrees); the scenario's when `None`.
     pub directions_deg: Option<Vec<f64>>,
+    /// Override of the scenario's contact model.
+    pub contact_model: Option<ContactModel>,
     /// Where recordings go; `None` records nothing.
     pub out_dir: Option<PathBuf>,
     /// Overwrite existing recordings.
     pub force: bool,
+    /// The curve comparison's tolerances.
     pub tolerances: Tolerances,
     /// Set (by a signal handler) to stop: the current run ends, its recording is finished and
     /// marked incomplete.
     pub stop: Option<Arc<AtomicBool>>,
-    /// Also write a Rerun recording (`.rrd`) beside the MCAP one (needs the `rerun` feature).
-    pub rerun: bool,
-    /// Also stream live to a spawned Rerun viewer.
-    pub spawn: bool,
+    /// Which recordings to write besides MCAP.
+    pub rerun: RerunOutput,
+    /// Where the pulls report their travel.
+    pub progress: SharedProgress,
 }
 
-/// Every recorder of one run.
-struct Recorders {
-    mcap: Option<McapRecorder>,
-    #[cfg(feature = "rerun")]
-    rrd: Option<crate::record::rerun::RrdRecorder>,
+/// The Rerun recording of each pull (needs the `rerun` feature).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum RerunOutput {
+    /// No `.rrd`.
+    None,
+    /// An `.rrd` beside the MCAP file (the default when the feature is on).
+    #[default]
+    File,
+    /// The file, and a live stream to a spawned viewer.
+    FileAndViewer,
 }
 
-impl SampleSink for Recorders {
-    fn sample(&mut self, s: &crate::rig::RigSample) -> std::io::Result<()> {
-        if let Some(m) = self.mcap.as_mut() {
-            m.sample(s)?;
+impl Default for PullRequest {
+    /// The scenario's directions and contact model, recordings into `recordings/`, default
+    /// tolerances, a Rerun file when the feature is on, no stop flag, silent.
+    fn default() -> Self {
+        PullRequest {
+            directions_deg: None,
+            contact_model: None,
+            out_dir: Some(PathBuf::from("recordings")),
+            force: false,
+            tolerances: Tolerances::default(),
+            stop: None,
+            rerun: if cfg!(feature = "rerun") {
+                RerunOutput::File
+            } else {
+                RerunOutput::None
+            },
+            progress: silent(),
         }
-        #[cfg(feature = "rerun")]
-        if let Some(r) = self.rrd.as_mut() {
-            r.sample(s)?;
-        }
-        Ok(())
     }
 }
 
-impl Recorders {
-    /// Finish every recording; returns (MCAP path, RRD path).
-    fn finish(
-        self,
-        meta: BTreeMap<String, String>,
-        complete: bool,
-        status: &str,
-    ) -> Result<(Option<PathBuf>, Option<PathBuf>), RecordError> {
-        let _ = status;
-        let m = match self.mcap {
-            Some(m) => Some(m.finish(meta, complete)?),
-            None => None,
-        };
-        #[cfg(feature = "rerun")]
-        let r = match self.rrd {
-            Some(r) => Some(r.finish(complete, status)?),
-            None => None,
-        };
-        #[cfg(not(feature = "rerun"))]
-        let r = None;
-        Ok((m, r))
+impl std::fmt::Debug for PullRequest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PullRequest")
+            .field("directions_deg", &self.directions_deg)
+            .field("contact_model", &self.contact_model)
+            .field("out_dir", &self.out_dir)
+            .field("force", &self.force)
+            .field("tolerances", &self.tolerances)
+            .field("rerun", &self.rerun)
+            .finish_non_exhaustive()
     }
 }
 
 /// One direction's result.
 #[derive(Clone, Debug)]
 pub struct PullResult {
+    /// W (degrees).
     pub angle_deg: f64,
+    /// The rig's run.
     pub rig: RigRun,
+    /// The static model's curve for the same direction.
     pub static_curve: HoldCurve,
+    /// The rig's curve against the static one.
     pub comparison: Comparison,
     /// Distance between the rig's settled grasp and the static equilibrium (m).
     pub equilibrium_deviation_m: f64,
+    /// The MCAP recording, when written.
     pub recording: Option<PathBuf>,
     /// The Rerun recording, when written.
     pub rerun_recording: Option<PathBuf>,
@@ -98,293 +109,280 @@ pub struct PullResult {
 /// A whole pull test.
 #[derive(Clone, Debug)]
 pub struct PullReport {
+    /// The scenario run (with the request's contact model).
     pub scenario: Scenario,
+    /// The static model's grasp.
     pub grasp: Grasp,
+    /// One result per direction.
     pub runs: Vec<PullResult>,
 }
 
 /// Why a pull test failed.
 #[derive(Debug, thiserror::Error)]
 pub enum PullError {
+    /// No static reference to compare with.
     #[error("scenario `{scenario}`: the static model has no stable grasp of the object ({reason}), so there is no curve to compare with")]
-    NoStaticGrasp { scenario: String, reason: NoGrasp },
+    NoStaticGrasp {
+        /// The scenario's name.
+        scenario: String,
+        /// Why there is no grasp.
+        reason: NoGrasp,
+    },
+    /// The rig failed; its recording so far is kept.
     #[error("{error}{}", recording.as_ref().map(|p| format!("; the recording so far is kept, marked incomplete: {}", p.display())).unwrap_or_default())]
     Rig {
+        /// What went wrong.
         error: RigError,
+        /// The MCAP recording so far, when one was written.
         recording: Option<PathBuf>,
     },
+    /// A recording could not be written.
     #[error(transparent)]
     Record(#[from] RecordError),
 }
 
-/// The static curve used for comparison: sampled every 0.25 mm so that linear interpolation
-/// between its points (which include every contact event exactly) is accurate to ~1e-4 N.
-pub fn comparison_curve(
-    model: &StaticModel,
-    grasp: &Grasp,
-    s: &Scenario,
-    angle_rad: f64,
-) -> HoldCurve {
-    let opts = HoldOptions {
-        sample_step_m: 2.5e-4,
-        max_travel_m: s.pull.max_travel_m,
-        ..HoldOptions::default()
-    };
-    hold_curve(model, grasp, angle_rad, &opts)
+/// The pull test of one scenario: the static model and grasp it compares with, and the request.
+pub struct PullTest<'a> {
+    scenario: Scenario,
+    request: &'a PullRequest,
+    model: StaticModel,
+    grasp: Grasp,
 }
 
-fn metadata(s: &Scenario, angle_deg: f64) -> BTreeMap<String, String> {
-    let r = &s.rig;
-    let mut m = BTreeMap::new();
-    m.insert("scenario".into(), s.name.clone());
-    m.insert("scenario_file".into(), s.file.clone());
-    m.insert("scenario_text".into(), s.text.clone());
-    m.insert("direction_deg".into(), format!("{angle_deg}"));
-    m.insert("contact_model".into(), r.contact_model.as_str().into());
-    m.insert("time_step_s".into(), format!("{}", r.time_step()));
-    m.insert("substeps".into(), format!("{}", r.substeps));
-    m.insert("pgs_iterations".into(), format!("{}", r.pgs()));
-    m.insert("sample_rate_hz".into(), format!("{}", r.sample_rate_hz));
-    m.insert(
-        "speed_mm_per_s".into(),
-        format!("{}", s.pull.speed_m_per_s * 1e3),
-    );
-    m
-}
+impl<'a> PullTest<'a> {
+    /// The test of `s` as `request` asks (its contact model applied); fails without a static grasp.
+    pub fn new(s: &Scenario, request: &'a PullRequest) -> Result<PullTest<'a>, PullError> {
+        let mut scenario = s.clone();
+        if let Some(m) = request.contact_model {
+            scenario.rig.contact_model = m;
+        }
+        let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
+        let grasp = find_grasp(&model).map_err(|reason| PullError::NoStaticGrasp {
+            scenario: scenario.name.clone(),
+            reason,
+        })?;
+        Ok(PullTest {
+            scenario,
+            request,
+            model,
+            grasp,
+        })
+    }
 
-/// Run the pull test of `s` in every requested direction.
-pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, PullError> {
-    let model = StaticModel::new(&s.hand, s.object_radius_m);
-    let grasp = find_grasp(&model).map_err(|reason| PullError::NoStaticGrasp {
-        scenario: s.name.clone(),
-        reason,
-    })?;
-    let dirs = req
-        .directions_deg
-        .clone()
-        .unwrap_or_else(|| s.pull.directions_deg.clone());
-    let mut runs = Vec::new();
-    for angle_deg in dirs {
+    /// Every requested direction, in order; stops at the first failure.
+    pub fn run(self) -> Result<PullReport, PullError> {
+        let dirs = self
+            .request
+            .directions_deg
+            .clone()
+            .unwrap_or_else(|| self.scenario.pull.directions_deg.clone());
+        let runs = dirs
+            .into_iter()
+            .map(|d| self.direction(d))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(PullReport {
+            scenario: self.scenario,
+            grasp: self.grasp,
+            runs,
+        })
+    }
+
+    /// The static curve used for comparison, sampled every [`COMPARISON_SAMPLE_STEP_M`].
+    pub fn comparison_curve(&self, angle_rad: f64) -> HoldCurve {
+        let opts = HoldOptions {
+            sample_step_m: COMPARISON_SAMPLE_STEP_M,
+            max_travel_m: self.scenario.pull.max_travel_m,
+            ..HoldOptions::default()
+        };
+        hold_curve(&self.model, &self.grasp, angle_rad, &opts)
+    }
+
+    /// One direction: static curve → recorders → rig pull → comparison → finish.
+    pub fn direction(&self, angle_deg: f64) -> Result<PullResult, PullError> {
+        let s = &self.scenario;
         let angle_rad = angle_deg.to_radians();
-        let static_curve = comparison_curve(&model, &grasp, s, angle_rad);
-        let setup = PullSetup::for_scenario(s, angle_rad, req.stop.as_deref());
-        let mut recorders = Recorders {
-            mcap: None,
-            #[cfg(feature = "rerun")]
-            rrd: None,
+        let static_curve = self.comparison_curve(angle_rad);
+        let mut recorders = self.recorders(angle_deg)?;
+        recorders
+            .static_curve(&static_curve, s.pull.speed_m_per_s)
+            .map_err(|source| self.io_error(angle_deg, source))?;
+        let setup = PullSetup {
+            stop: self.request.stop.as_deref(),
+            progress: &*self.request.progress,
+            ..PullSetup::new(&s.name, &s.hand, s.object_radius_m, &s.pull, angle_rad)
         };
-        if let Some(dir) = &req.out_dir {
-            let stem = format!("{}-w{}", s.name, format_angle(angle_deg));
-            let target = dir.join(format!("{stem}.mcap"));
-            let mut r = McapRecorder::create(&target, req.force)?;
-            r.static_curve(&static_curve, s.pull.speed_m_per_s)
-                .map_err(|source| RecordError::Io {
-                    path: target.clone(),
-                    source,
-                })?;
-            recorders.mcap = Some(r);
-            #[cfg(feature = "rerun")]
-            if req.rerun || req.spawn {
-                let mut r = crate::record::rerun::RrdRecorder::create(
-                    &dir.join(format!("{stem}.rrd")),
-                    req.force,
-                    req.spawn,
-                    &stem,
-                    &s.hand,
-                    s.object_radius_m,
-                    angle_rad,
-                )?;
-                r.static_curve(&static_curve);
-                recorders.rrd = Some(r);
-            }
-        }
-        let result = run_pull(&setup, &s.rig, &mut recorders);
-        let mut meta = metadata(s, angle_deg);
-        meta.insert("static_end".into(), static_curve.end.as_str().into());
-        let rig = match result {
+        let mut outcome = Outcome {
+            metadata: self.metadata(angle_deg),
+            ..Outcome::default()
+        };
+        outcome
+            .metadata
+            .insert("static_end".into(), static_curve.end.to_string());
+        let rig = match run_pull(&setup, &s.rig, &mut recorders) {
             Ok(r) => r,
-            Err(error) => {
-                meta.insert("error".into(), error.to_string());
-                meta.insert(
-                    "interrupted".into(),
-                    matches!(error, RigError::Interrupted { .. }).to_string(),
-                );
-                let (recording, _) = recorders.finish(meta, false, &error.to_string())?;
-                return Err(PullError::Rig { error, recording });
-            }
+            Err(error) => return Err(self.failed(recorders, outcome, error)),
         };
-        meta.insert("rig_end".into(), rig.end_reason().into());
         let comparison = compare(
-            &Curve::from_static(&static_curve),
-            &Curve::from_rig(&rig),
-            &req.tolerances,
+            &Curve::from(&static_curve),
+            &Curve::from(&rig),
+            &self.request.tolerances,
         );
-        if let Some(m) = recorders.mcap.as_mut() {
-            m.events(&rig.events).map_err(|source| RecordError::Io {
-                path: PathBuf::from(&s.name),
-                source,
-            })?;
-        }
-        meta.insert("rig_f_h_n".into(), format!("{}", rig.f_h_n));
-        meta.insert(
-            "static_f_h_refined_n".into(),
-            format!("{}", static_curve.f_h_refined_n),
-        );
-        meta.insert("curves_agree".into(), comparison.pass.to_string());
-        let status = format!(
-            "rig F_h {:.4} N, static {:.4} N, curves agree: {}",
-            rig.f_h_n, static_curve.f_h_refined_n, comparison.pass
-        );
-        let (recording, rerun_recording) = recorders.finish(meta, true, &status)?;
-        runs.push(PullResult {
+        recorders
+            .events(&rig.events)
+            .map_err(|source| self.io_error(angle_deg, source))?;
+        let published =
+            recorders.finish(&self.completed(outcome, &rig, &static_curve, &comparison))?;
+        let path_of = |f: Format| {
+            published
+                .iter()
+                .find(|p| p.format == f)
+                .map(|p| p.path.clone())
+        };
+        Ok(PullResult {
             angle_deg,
-            equilibrium_deviation_m: (rig.equilibrium - grasp.state.position).norm(),
+            equilibrium_deviation_m: (rig.equilibrium - self.grasp.state.position).norm(),
+            recording: path_of(Format::Mcap),
+            rerun_recording: path_of(Format::Rerun),
             rig,
             static_curve,
             comparison,
-            recording,
-            rerun_recording,
-        });
+        })
     }
-    Ok(PullReport {
-        scenario: s.clone(),
-        grasp,
-        runs,
-    })
+
+    /// The recorders the request asks for, started.
+    fn recorders(&self, angle_deg: f64) -> Result<Recorders, PullError> {
+        let mut recorders = Recorders::default();
+        let Some(dir) = &self.request.out_dir else {
+            return Ok(recorders);
+        };
+        let stem = self.scenario.curve_stem(angle_deg);
+        let mcap = McapRecorder::create(&dir.join(format!("{stem}.mcap")), self.request.force)?;
+        recorders.0.push(Box::new(mcap));
+        if let Some(r) = self.rerun_recorder(dir, &stem, angle_deg)? {
+            recorders.0.push(r);
+        }
+        Ok(recorders)
+    }
+
+    #[cfg(feature = "rerun")]
+    fn rerun_recorder(
+        &self,
+        dir: &std::path::Path,
+        stem: &str,
+        angle_deg: f64,
+    ) -> Result<Option<Box<dyn Recorder>>, PullError> {
+        use crate::record::rerun::{RrdRecorder, RrdScene};
+        if self.request.rerun == RerunOutput::None {
+            return Ok(None);
+        }
+        let scene = RrdScene {
+            id: stem,
+            hand: &self.scenario.hand,
+            radius_m: self.scenario.object_radius_m,
+            angle_rad: angle_deg.to_radians(),
+            spawn: self.request.rerun == RerunOutput::FileAndViewer,
+        };
+        let target = dir.join(format!("{stem}.rrd"));
+        Ok(Some(Box::new(RrdRecorder::create(
+            &target,
+            self.request.force,
+            &scene,
+        )?)))
+    }
+
+    #[cfg(not(feature = "rerun"))]
+    fn rerun_recorder(
+        &self,
+        _dir: &std::path::Path,
+        _stem: &str,
+        _angle_deg: f64,
+    ) -> Result<Option<Box<dyn Recorder>>, PullError> {
+        Ok(None)
+    }
+
+    fn io_error(&self, angle_deg: f64, source: std::io::Error) -> PullError {
+        PullError::Record(RecordError::Io {
+            path: PathBuf::from(self.scenario.curve_stem(angle_deg)),
+            source,
+        })
+    }
+
+    /// The rig failed: finish the recordings as incomplete, with the error.
+    fn failed(&self, recorders: Recorders, mut outcome: Outcome, error: RigError) -> PullError {
+        outcome.metadata.insert("error".into(), error.to_string());
+        outcome.metadata.insert(
+            "interrupted".into(),
+            matches!(error, RigError::Interrupted { .. }).to_string(),
+        );
+        outcome.complete = false;
+        outcome.status = error.to_string();
+        match recorders.finish(&outcome) {
+            Ok(published) => PullError::Rig {
+                error,
+                recording: published
+                    .into_iter()
+                    .find(|p| p.format == Format::Mcap)
+                    .map(|p: Published| p.path),
+            },
+            Err(e) => PullError::Record(e),
+        }
+    }
+
+    /// The rig finished: the results go into the metadata.
+    fn completed(
+        &self,
+        mut outcome: Outcome,
+        rig: &RigRun,
+        static_curve: &HoldCurve,
+        comparison: &Comparison,
+    ) -> Outcome {
+        let m = &mut outcome.metadata;
+        m.insert("rig_end".into(), rig.end_reason());
+        m.insert("rig_f_h_n".into(), format!("{}", rig.f_h_n));
+        m.insert(
+            "static_f_h_refined_n".into(),
+            format!("{}", static_curve.f_h_refined_n),
+        );
+        m.insert("curves_agree".into(), comparison.pass.to_string());
+        outcome.complete = true;
+        outcome.status = format!(
+            "rig F_h {:.4} N, static {:.4} N, curves agree: {}",
+            rig.f_h_n, static_curve.f_h_refined_n, comparison.pass
+        );
+        outcome
+    }
+
+    /// The scenario and settings every recording of direction `angle_deg` carries.
+    fn metadata(&self, angle_deg: f64) -> BTreeMap<String, String> {
+        let s = &self.scenario;
+        let r = &s.rig;
+        let mut m = BTreeMap::new();
+        m.insert("scenario".into(), s.name.clone());
+        m.insert("scenario_file".into(), s.file.clone());
+        m.insert("scenario_text".into(), s.text.clone());
+        m.insert("direction_deg".into(), format!("{angle_deg}"));
+        m.insert("contact_model".into(), r.contact_model.to_string());
+        m.insert("time_step_s".into(), format!("{}", r.time_step()));
+        m.insert("substeps".into(), format!("{}", r.substeps));
+        m.insert("pgs_iterations".into(), format!("{}", r.pgs()));
+        m.insert("sample_rate_hz".into(), format!("{}", r.sample_rate_hz));
+        m.insert(
+            "speed_mm_per_s".into(),
+            format!("{}", s.pull.speed_m_per_s * 1e3),
+        );
+        m
+    }
 }
 
-fn mm(x: f64) -> f64 {
-    x * 1e3
+/// Run the pull test of `s` in every requested direction: [`PullTest::new`] then
+/// [`PullTest::run`].
+pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, PullError> {
+    PullTest::new(s, req)?.run()
 }
 
 impl PullReport {
     /// Whether every run's curve agrees with the static model within the tolerances.
     pub fn all_agree(&self) -> bool {
         self.runs.iter().all(|r| r.comparison.pass)
-    }
-
-    /// The JSON object printed by `handrig pull --json`.
-    pub fn to_json(&self) -> Value {
-        let runs: Vec<Value> = self
-            .runs
-            .iter()
-            .map(|r| {
-                let c = &r.comparison;
-                json!({
-                    "angle_deg": r.angle_deg,
-                    "rig": {
-                        "equilibrium": {"x_mm": mm(r.rig.equilibrium.x), "y_mm": mm(r.rig.equilibrium.y),
-                                        "contacts": r.rig.grasp_contacts},
-                        "f_h_n": r.rig.f_h_n,
-                        "u_peak_mm": mm(r.rig.u_peak_m),
-                        "u_release_mm": r.rig.u_release_m.map(mm),
-                        "u_snap_mm": r.rig.u_snap_m.map(mm),
-                        "end": r.rig.end_reason(),
-                        "contact_model": self.scenario.rig.contact_model.as_str(),
-                        "kinks": c.test.kinks,
-                        "zero_crossings_mm": c.test.zero_crossings_mm,
-                    },
-                    "static": {
-                        "equilibrium": {"x_mm": mm(self.grasp.state.position.x), "y_mm": mm(self.grasp.state.position.y)},
-                        "f_h_refined_n": r.static_curve.f_h_refined_n,
-                        "f_h_n": r.static_curve.f_h_sampled_n,
-                        "u_peak_mm": mm(r.static_curve.u_peak_refined_m),
-                        "u_end_mm": mm(r.static_curve.u_end_m),
-                        "end": r.static_curve.end.as_str(),
-                        "kinks": c.reference.kinks,
-                        "zero_crossings_mm": c.reference.zero_crossings_mm,
-                    },
-                    "deviation": {
-                        "f_h_rel": c.peak_rel,
-                        "rms_rel": c.rms_rel,
-                        "equilibrium_mm": mm(r.equilibrium_deviation_m),
-                        "curves_agree": c.pass,
-                        "checks": c.checks,
-                    },
-                    "recording": r.recording.as_ref().map(|p| p.display().to_string()),
-                    "rerun_recording": r.rerun_recording.as_ref().map(|p| p.display().to_string()),
-                    "timing": {
-                        "wall_s": r.rig.wall_s,
-                        "sim_s": r.rig.sim_s,
-                        "steps": r.rig.steps,
-                        "time_step_ms": self.scenario.rig.time_step() * 1e3,
-                        "substeps": self.scenario.rig.substeps,
-                        "real_time_factor": r.rig.sim_s / r.rig.wall_s.max(1e-12),
-                    },
-                })
-            })
-            .collect();
-        json!({"scenario": self.scenario.name, "file": self.scenario.file, "runs": runs})
-    }
-
-    /// Side-by-side table of rig and static model, for humans.
-    pub fn to_table(&self) -> String {
-        let mut s = String::new();
-        let spec = &self.scenario.rig;
-        let _ = writeln!(
-            s,
-            "handrig pull test — scenario `{}` ({}), {} contact, dt = {} ms x {} substeps, DAQ {} Hz",
-            self.scenario.name,
-            self.scenario.file,
-            spec.contact_model.as_str(),
-            spec.time_step() * 1e3,
-            spec.substeps,
-            spec.sample_rate_hz
-        );
-        let _ = writeln!(
-            s,
-            "static grasp at ({:.3}, {:.3}) mm",
-            mm(self.grasp.state.position.x),
-            mm(self.grasp.state.position.y)
-        );
-        let _ = writeln!(
-            s,
-            "{:>6} | {:>17} | {:>8} {:>8} | {:>9} {:>9} | {:>9} {:>9} | {:>7} {:>7} | {:>6} | wall s",
-            "W (°)",
-            "rig grasp (mm)",
-            "rig F_h",
-            "stat F_h",
-            "rig peak",
-            "stat peak",
-            "release",
-            "stat end",
-            "F_h dev",
-            "rms",
-            "agree",
-        );
-        for r in &self.runs {
-            let c = &r.comparison;
-            let _ = writeln!(
-                s,
-                "{:>6.1} | ({:>6.3}, {:>7.3}) | {:>8.4} {:>8.4} | {:>9.2} {:>9.2} | {:>9} {:>9.2} | {:>6.2}% {:>6.2}% | {:>6} | {:.3}",
-                r.angle_deg,
-                mm(r.rig.equilibrium.x),
-                mm(r.rig.equilibrium.y),
-                r.rig.f_h_n,
-                r.static_curve.f_h_refined_n,
-                mm(r.rig.u_peak_m),
-                mm(r.static_curve.u_peak_refined_m),
-                r.rig.u_release_m.map_or("-".into(), |u| format!("{:.2}", mm(u))),
-                mm(r.static_curve.u_end_m),
-                100.0 * c.peak_rel,
-                100.0 * c.rms_rel,
-                if c.pass { "yes" } else { "NO" },
-                r.rig.wall_s
-            );
-        }
-        for r in &self.runs {
-            if let Some(p) = &r.recording {
-                let _ = writeln!(s, "recording: {}", p.display());
-            }
-            if let Some(p) = &r.rerun_recording {
-                let _ = writeln!(
-                    s,
-                    "recording: {} (open with `rerun {}`)",
-                    p.display(),
-                    p.display()
-                );
-            }
-        }
-        s
     }
 }

@@ -220,7 +220,7 @@ fn every_problem_is_reported_not_only_the_first() {
         "radius_mm = 0.0",
         1,
     );
-    let err = handrig::scenario::Scenario::from_str_named(&t, "x.toml").unwrap_err();
+    let err = handrig::Scenario::from_str_named(&t, "x.toml").unwrap_err();
     let keys: Vec<&str> = err.problems().iter().map(|p| p.key.as_str()).collect();
     assert_eq!(keys, ["hand.thickness_mm", "object.radius_mm"]);
     assert_eq!(err.problems()[0].line, 7);

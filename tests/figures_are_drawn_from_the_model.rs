@@ -3,10 +3,10 @@
 //! trajectories drawn are the hold curves' own paths.
 
 use handrig::figures::{figure_data, write_figures, FigureRequest, HEIGHT, WIDTH};
-use handrig::scenario::Scenario;
 use handrig::statics::field::{field_axis_saddle, field_minimum, pinch_equilibrium};
 use handrig::statics::grasp::find_grasp;
 use handrig::statics::StaticModel;
+use handrig::Scenario;
 use std::path::Path;
 use std::process::Command;
 

@@ -2,9 +2,10 @@
 //! rapier keeps for the last substep only) and the contact forces (impulses over the whole step)
 //! read a known applied force, whatever the time step and substeps.
 
-use handrig::rig::{ContactModel, RigSpec, RigWorld};
-use handrig::scenario::Scenario;
-use handrig::statics::Vec2;
+use handrig::rig::RigWorld;
+use handrig::Scenario;
+use handrig::Vec2;
+use handrig::{ContactModel, RigSpec};
 
 fn world(spec: &RigSpec, y: f64) -> RigWorld {
     let s = Scenario::builtin_default();

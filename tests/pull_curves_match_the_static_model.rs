@@ -5,9 +5,9 @@
 //! at 90° the sign change of the force within 2 mm.
 
 use handrig::curve::Tolerances;
-use handrig::pulltest::{run_pull_test, PullReport, PullRequest};
-use handrig::rig::ContactModel;
-use handrig::scenario::Scenario;
+use handrig::pulltest::{run_pull_test, PullReport, PullRequest, RerunOutput};
+use handrig::ContactModel;
+use handrig::Scenario;
 use std::path::Path;
 
 fn pull(file: &str, model: ContactModel) -> PullReport {
@@ -18,9 +18,8 @@ fn pull(file: &str, model: ContactModel) -> PullReport {
         out_dir: None,
         force: false,
         tolerances: Tolerances::default(),
-        stop: None,
-        rerun: false,
-        spawn: false,
+        rerun: RerunOutput::None,
+        ..PullRequest::default()
     };
     run_pull_test(&s, &req).unwrap_or_else(|e| panic!("{e}"))
 }
@@ -28,8 +27,7 @@ fn pull(file: &str, model: ContactModel) -> PullReport {
 fn check(report: &PullReport) {
     let name = format!(
         "{} / {}",
-        report.scenario.name,
-        report.scenario.rig.contact_model.as_str()
+        report.scenario.name, report.scenario.rig.contact_model
     );
     for r in &report.runs {
         let c = &r.comparison;
@@ -52,7 +50,7 @@ fn check(report: &PullReport) {
             100.0 * c.peak_rel
         );
         assert!(
-            (c.test.peak_u_mm - c.reference.peak_u_mm).abs() <= 0.5,
+            (c.test.peak_u_m - c.reference.peak_u_m).abs() <= 0.5e-3,
             "{what}: peak position"
         );
         assert!(c.rms_rel < 0.01, "{what}: rms {:.3} %", 100.0 * c.rms_rel);
@@ -61,20 +59,22 @@ fn check(report: &PullReport) {
             "{what}: grasp off by {} mm",
             r.equilibrium_deviation_m * 1e3
         );
-        let end = c.reference.end_u_mm.min(c.test.end_u_mm) - 0.5;
+        let end = c.reference.end_u_m.min(c.test.end_u_m) - 0.5e-3;
         let ka: Vec<f64> = c
             .reference
             .kinks
             .iter()
-            .map(|k| k.u_mm)
+            .map(|k| k.u_m)
             .filter(|&u| u < end)
+            .map(|u| u * 1e3)
             .collect();
         let kb: Vec<f64> = c
             .test
             .kinks
             .iter()
-            .map(|k| k.u_mm)
+            .map(|k| k.u_m)
             .filter(|&u| u < end)
+            .map(|u| u * 1e3)
             .collect();
         assert_eq!(ka.len(), kb.len(), "{what}: kinks static {ka:?} rig {kb:?}");
         assert!(!ka.is_empty(), "{what}: the static curve has kinks");
@@ -84,7 +84,7 @@ fn check(report: &PullReport) {
         if r.angle_deg == 90.0 {
             let z = c
                 .reference
-                .zero_crossings_mm
+                .zero_crossings_mm()
                 .first()
                 .copied()
                 .expect("static sign change");
@@ -96,13 +96,13 @@ fn check(report: &PullReport) {
             }
             let near = c
                 .test
-                .zero_crossings_mm
+                .zero_crossings_mm()
                 .iter()
                 .any(|&x| (x - z).abs() <= 2.0);
             assert!(
                 near,
                 "{what}: rig sign changes {:?} vs static {z}",
-                c.test.zero_crossings_mm
+                c.test.zero_crossings_mm()
             );
         }
         // The load cell balances the contact forces on the object (impulse -> force conversions;

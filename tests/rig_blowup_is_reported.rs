@@ -46,7 +46,7 @@ fn a_time_step_longer_than_the_sample_period_is_refused() {
         "speed_mm_per_s = 1.76",
         "speed_mm_per_s = 1.76\n[rig]\ntime_step_ms = 20.0",
     );
-    let err = handrig::scenario::Scenario::from_str_named(&text, "x.toml").unwrap_err();
+    let err = handrig::Scenario::from_str_named(&text, "x.toml").unwrap_err();
     assert_eq!(err.problems()[0].key, "rig.time_step_ms");
     assert!(
         err.to_string().contains("shorter than the time step"),

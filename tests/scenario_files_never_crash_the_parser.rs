@@ -7,9 +7,9 @@
 //! run with a random seed: `PROPTEST_CASES=100000 cargo test --release --test
 //! scenario_files_never_crash_the_parser`.
 
-use handrig::scenario::Scenario;
 use handrig::statics::grasp::find_grasp;
 use handrig::statics::StaticModel;
+use handrig::Scenario;
 use proptest::prelude::*;
 use std::process::Command;
 

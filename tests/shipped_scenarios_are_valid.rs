@@ -1,7 +1,7 @@
 //! Every scenario shipped in `scenarios/` is valid, says what it is in a comment at the top, and
 //! has a stable grasp of its object; the built-in default is the two-phalanx file.
 
-use handrig::scenario::{Scenario, DEFAULT_SCENARIO};
+use handrig::model::{Scenario, DEFAULT_SCENARIO};
 use handrig::statics::grasp::find_grasp;
 use handrig::statics::StaticModel;
 

@@ -2,11 +2,12 @@
 //! negative gradient of the work field (virtual work), the hand is mirror symmetric, forces are
 //! linear in the cable tension, and nothing but positions changes when all lengths are scaled.
 
-use handrig::hand::Hand;
-use handrig::scenario::Scenario;
 use handrig::statics::grasp::{find_grasp, radius_search};
 use handrig::statics::hold::{hold_curve, HoldOptions, PointKind};
-use handrig::statics::{mirror, HandState, Policy, StaticModel, Vec2};
+use handrig::statics::{mirror, HandState, Policy, StaticModel};
+use handrig::Hand;
+use handrig::Scenario;
+use handrig::Vec2;
 use std::collections::BTreeSet;
 use std::path::Path;
 
@@ -72,12 +73,12 @@ fn contact_force_is_minus_the_gradient_of_the_work_field() {
                 "{file} at ({:.3}, {:.3}) mm, {}: F_c = {:?}, −∇W = {:?}, relative error {:.2e}",
                 st.position.x * 1e3,
                 st.position.y * 1e3,
-                st.contacts_label(),
+                st.contacts(),
                 st.force,
                 -grad,
                 err / reference
             );
-            types.insert(st.contacts_label());
+            types.insert(st.contacts().to_string());
             checked += 1;
         }
         assert!(checked >= 20, "{file}: only {checked} positions checked");

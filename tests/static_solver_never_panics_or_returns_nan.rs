@@ -3,10 +3,11 @@
 //! and never returns NaN: every point is an equilibrium with finite numbers or a typed
 //! "no equilibrium" with its reason.
 
-use handrig::scenario::Scenario;
 use handrig::statics::grasp::{find_grasp, NoGrasp};
 use handrig::statics::hold::{hold_curve, HoldOptions};
-use handrig::statics::{NoEquilibrium, NoFingerEquilibrium, Policy, StaticModel, Vec2};
+use handrig::statics::{NoEquilibrium, NoFingerEquilibrium, Policy, StaticModel};
+use handrig::Scenario;
+use handrig::Vec2;
 use std::path::Path;
 
 fn finite_state(model: &StaticModel, p: Vec2) -> Result<(), String> {
@@ -26,7 +27,7 @@ fn finite_state(model: &StaticModel, p: Vec2) -> Result<(), String> {
                 }
             }
             match vals.iter().find(|v| !v.is_finite()) {
-                Some(v) => Err(format!("non-finite value {v} in {}", s.contacts_label())),
+                Some(v) => Err(format!("non-finite value {v} in {}", s.contacts())),
                 None => Ok(()),
             }
         }
@@ -100,7 +101,10 @@ fn a_dense_grid_of_positions_and_radii_gives_finite_answers() {
             }
             for e in &c.events {
                 for d in [-1e-9, 0.0, 1e-9, 1e-6] {
-                    let p = e.position + Vec2::new(d, d);
+                    let p = e
+                        .object_m
+                        .expect("a static event knows the object position")
+                        + Vec2::new(d, d);
                     finite_state(&model, p)
                         .unwrap_or_else(|m| panic!("{file} near event {e:?}: {m}"));
                     points += 1;

@@ -2,9 +2,9 @@
 //! (Kragten & Herder 2010), and the π/2 curve of the two-phalanx hand ends where the fingers are
 //! straight with the contact at the tip.
 
-use handrig::report::{analyse, StaticAnalysis, StaticRequest};
-use handrig::scenario::Scenario;
 use handrig::statics::hold::CurveEnd;
+use handrig::Scenario;
+use handrig::{analyse, StaticAnalysis, StaticRequest};
 use std::path::Path;
 
 struct Table3 {
@@ -22,6 +22,7 @@ fn run(file: &str) -> StaticAnalysis {
         &StaticRequest {
             directions_deg: Some(vec![30.0, 60.0, 90.0]),
             weakest: false,
+            ..StaticRequest::default()
         },
     )
 }
@@ -127,8 +128,9 @@ fn two_phalanx_pull_at_right_angle_ends_with_straight_fingers_and_contact_at_the
     }
     // The paper's Fig. 5: the π/2 peak is the loss of both proximal contacts.
     let first = &curve.events[0];
-    assert!(first.changes.contains(&"L1 lost".to_string()));
-    assert!(first.changes.contains(&"R1 lost".to_string()));
+    let changes: Vec<String> = first.changes().iter().map(|c| c.to_string()).collect();
+    assert!(changes.contains(&"L1 lost".to_string()), "{changes:?}");
+    assert!(changes.contains(&"R1 lost".to_string()), "{changes:?}");
     assert!((curve.u_peak_refined_m - first.u_m).abs() < 1e-9);
 }
 
@@ -139,8 +141,7 @@ fn every_peak_is_a_contact_loss() {
         let a = run(file);
         for c in &a.hold.as_ref().unwrap().curves {
             let at_event = c.events.iter().any(|e| {
-                (e.u_m - c.u_peak_refined_m).abs() < 1e-9
-                    && e.changes.iter().any(|s| s.ends_with("lost"))
+                (e.u_m - c.u_peak_refined_m).abs() < 1e-9 && e.changes().iter().any(|c| !c.gained)
             });
             assert!(
                 at_event,

@@ -2,28 +2,32 @@
 //! the pinch saddle, the trajectories, the rig's 90° pull and measured curves.
 
 use super::{FigureError, Series};
-use crate::curve::Curve;
-use crate::report::{hold_options, weakest_grid_rad};
-use crate::rig::pull::PullSetup;
-use crate::rig::{run_pull, NoSink};
-use crate::scenario::Scenario;
+use crate::model::Scenario;
+use crate::progress::{silent, SharedProgress};
+use crate::record::read_curve_csv;
+use crate::rig::{run_pull, NoSink, PullSetup};
+use crate::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
 use crate::statics::field::{pinch_equilibrium, work_field, Grid, WorkField};
-use crate::statics::grasp::find_grasp;
-use crate::statics::hold::{hold_curve, weakest_direction, HoldCurve, PointKind};
-use crate::statics::StaticModel;
+use crate::statics::{
+    find_grasp, hold_curve, weakest_direction, weakest_grid_rad, Grasp, HoldCurve, HoldOptions,
+    PointKind, StaticModel,
+};
 use std::path::PathBuf;
 
 /// What to compute for the figures.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct FigureRequest {
-    /// Work-field grid size (Fig. 7, Fig. 9).
+    /// Work-field grid columns (Fig. 7, Fig. 9).
     pub field_nx: usize,
+    /// Work-field grid rows.
     pub field_ny: usize,
     /// Measured force-displacement curves to overlay on Fig. 6: CSV with `force_n` and either
     /// `y_mm` (object position, as the paper plots) or `u_mm` (displacement from the grasp).
     pub measured: Vec<PathBuf>,
     /// Run the virtual rig at 90° for Fig. 6.
     pub rig: bool,
+    /// Where the work field, the weakest-direction sweep and the rig report progress.
+    pub progress: SharedProgress,
 }
 
 impl Default for FigureRequest {
@@ -33,6 +37,7 @@ impl Default for FigureRequest {
             field_ny: 200,
             measured: Vec::new(),
             rig: true,
+            progress: silent(),
         }
     }
 }
@@ -40,18 +45,29 @@ impl Default for FigureRequest {
 /// Everything the figures draw (mm, N).
 #[derive(Clone, Debug)]
 pub struct FigureData {
+    /// The scenario's name, the figures' file-name prefix.
     pub scenario: String,
+    /// Fig. 5: F L / T_a against u (mm), one series per direction.
     pub fig5: Vec<Series>,
+    /// Fig. 5's contact events (u mm, F L / T_a).
     pub fig5_events: Vec<(f64, f64)>,
+    /// Fig. 5's curve ends (the paper's asterisks).
     pub fig5_ends: Vec<(f64, f64)>,
+    /// Fig. 6: F (N) against Y_obj (mm): static, rig, measured.
     pub fig6: Vec<Series>,
+    /// Figs. 7 and 9: the work field and contact types.
     pub field: WorkField,
+    /// The stable grasp (X, Y mm).
     pub grasp_mm: (f64, f64),
+    /// The pinch saddle (X, Y mm), if any.
     pub saddle_mm: Option<(f64, f64)>,
     /// The hold curves' own object paths (X, Y in mm), one per direction.
     pub trajectories: Vec<Series>,
+    /// Fig. 8 per direction: its title and the per-phalanx and resultant forces against u.
     pub fig8: Vec<(String, Vec<Series>)>,
+    /// Refined F_h (N) against W (degrees).
     pub fh_vs_w: Vec<Series>,
+    /// The weakest direction (W degrees, F_h N).
     pub weakest: (f64, f64),
     /// The hold curves drawn, per direction.
     pub curves: Vec<HoldCurve>,
@@ -64,14 +80,13 @@ fn read_measured(path: &PathBuf, y_grasp_mm: f64) -> Result<Series, FigureError>
     let has_y = header.split(',').any(|c| c.trim() == "y_mm");
     let source = path.display().to_string();
     let column = if has_y { "y_mm" } else { "u_mm" };
-    let c =
-        Curve::from_csv(&text, &source, column).map_err(|e| FigureError::Data(e.to_string()))?;
+    let c = read_curve_csv(&text, &source, column).map_err(|e| FigureError::Data(e.to_string()))?;
     // Against the object position, as the paper plots it.
     let offset = if has_y { 0.0 } else { y_grasp_mm };
     let pts: Vec<(f64, f64)> = c
         .points
         .iter()
-        .map(|p| (offset + p.u_mm, p.force_n))
+        .map(|p| (offset + p.u_m * 1e3, p.force_n))
         .collect();
     let name = path
         .file_stem()
@@ -80,72 +95,122 @@ fn read_measured(path: &PathBuf, y_grasp_mm: f64) -> Result<Series, FigureError>
     Ok((name, pts))
 }
 
-/// Compute the figures' data for a scenario.
+/// Compute the figures' data for a scenario: per direction (Figs. 5, 8 and the trajectories),
+/// the 90° pull (Fig. 6), the work field (Figs. 7, 9), F_h against W.
 pub fn figure_data(s: &Scenario, req: &FigureRequest) -> Result<FigureData, FigureError> {
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let grasp = find_grasp(&model)
         .map_err(|e| FigureError::Data(format!("scenario `{}`: no stable grasp: {e}", s.name)))?;
-    let opts = hold_options(s);
-    let scale = s.hand.force_scale_n();
-    let mut fig5 = Vec::new();
-    let mut fig5_events = Vec::new();
-    let mut fig5_ends = Vec::new();
-    let mut trajectories = Vec::new();
-    let mut fig8 = Vec::new();
-    let mut curves = Vec::new();
-    let n = s.hand.phalanges();
+    let opts = HoldOptions::for_scenario(s);
+    let mut d = Directions::default();
     for &deg in &s.pull.directions_deg {
-        let c = hold_curve(&model, &grasp, deg.to_radians(), &opts);
+        d.add(s, hold_curve(&model, &grasp, deg.to_radians(), &opts), deg);
+    }
+    let fig6 = fig6(s, req, &model, &grasp, &opts)?;
+    let grid = Grid::for_model(&model, req.field_nx, req.field_ny);
+    let field = work_field(&model, &grasp, &grid, &*req.progress);
+    let saddle = pinch_equilibrium(&model, &grasp);
+    let w = weakest_direction(
+        &model,
+        &grasp,
+        &weakest_grid_rad(&s.analysis),
+        WEAKEST_ANGLE_TOL_RAD,
+        &opts,
+        &*req.progress,
+    )
+    .ok_or_else(|| FigureError::Data("no directions".into()))?;
+    let fh_vs_w = vec![(
+        "refined F_h".to_string(),
+        w.grid.iter().map(|&(a, f)| (a.to_degrees(), f)).collect(),
+    )];
+    Ok(FigureData {
+        scenario: s.name.clone(),
+        fig5: d.fig5,
+        fig5_events: d.fig5_events,
+        fig5_ends: d.fig5_ends,
+        fig6,
+        field,
+        grasp_mm: (grasp.state.position.x * 1e3, grasp.state.position.y * 1e3),
+        saddle_mm: saddle.map(|s| (s.position.x * 1e3, s.position.y * 1e3)),
+        trajectories: d.trajectories,
+        fig8: d.fig8,
+        fh_vs_w,
+        weakest: (w.angle_rad.to_degrees(), w.f_h_refined_n),
+        curves: d.curves,
+    })
+}
+
+/// What the figures show of each direction's hold curve.
+#[derive(Default)]
+struct Directions {
+    fig5: Vec<Series>,
+    fig5_events: Vec<(f64, f64)>,
+    fig5_ends: Vec<(f64, f64)>,
+    trajectories: Vec<Series>,
+    fig8: Vec<(String, Vec<Series>)>,
+    curves: Vec<HoldCurve>,
+}
+
+impl Directions {
+    fn add(&mut self, s: &Scenario, c: HoldCurve, deg: f64) {
+        let scale = s.hand.force_scale_n();
         let label = format!("W = {deg}°");
-        fig5.push((
+        self.fig5.push((
             label.clone(),
             c.points
                 .iter()
                 .map(|p| (p.u_m * 1e3, p.force_n / scale))
                 .collect(),
         ));
-        fig5_events.extend(c.events.iter().map(|e| (e.u_m * 1e3, e.force_n / scale)));
+        self.fig5_events
+            .extend(c.events.iter().map(|e| (e.u_m * 1e3, e.force_n / scale)));
         if let Some(p) = c.points.last() {
-            fig5_ends.push((p.u_m * 1e3, p.force_n / scale));
+            self.fig5_ends.push((p.u_m * 1e3, p.force_n / scale));
         }
-        trajectories.push((
+        self.trajectories.push((
             label.clone(),
             c.points
                 .iter()
                 .map(|p| (p.state.position.x * 1e3, p.state.position.y * 1e3))
                 .collect(),
         ));
-        let mut series: Vec<Series> = Vec::new();
-        for (side, name) in [(0usize, "L"), (1, "R")] {
-            for j in 0..n {
-                let pts: Vec<(f64, f64)> = c
-                    .points
-                    .iter()
-                    .map(|p| {
-                        let f = if side == 0 {
-                            &p.state.left
-                        } else {
-                            &p.state.right
-                        };
-                        (p.u_m * 1e3, f.force[j])
-                    })
-                    .collect();
-                if pts.iter().any(|&(_, f)| f > 0.0) {
-                    series.push((format!("{name}{}", j + 1), pts));
-                }
+        self.fig8.push((label, fig8_series(&c, s.hand.phalanges())));
+        self.curves.push(c);
+    }
+}
+
+/// Fig. 8 of one curve: each phalanx's contact force that is ever non-zero, and the resultant.
+fn fig8_series(c: &HoldCurve, n: usize) -> Vec<Series> {
+    let mut series: Vec<Series> = Vec::new();
+    for side in crate::model::Side::BOTH {
+        for j in 0..n {
+            let pts: Vec<(f64, f64)> = c
+                .points
+                .iter()
+                .map(|p| (p.u_m * 1e3, p.state.finger(side).force[j]))
+                .collect();
+            if pts.iter().any(|&(_, f)| f > 0.0) {
+                series.push((format!("{}{}", side.letter(), j + 1), pts));
             }
         }
-        series.push((
-            "resultant along the pull (F)".into(),
-            c.points.iter().map(|p| (p.u_m * 1e3, p.force_n)).collect(),
-        ));
-        fig8.push((label, series));
-        curves.push(c);
     }
-    // Fig. 6: the 90° pull against Y_obj, static, rig and measured.
+    series.push((
+        "resultant along the pull (F)".into(),
+        c.points.iter().map(|p| (p.u_m * 1e3, p.force_n)).collect(),
+    ));
+    series
+}
+
+/// Fig. 6: the 90° pull against Y_obj, static, rig and measured.
+fn fig6(
+    s: &Scenario,
+    req: &FigureRequest,
+    model: &StaticModel,
+    grasp: &Grasp,
+    opts: &HoldOptions,
+) -> Result<Vec<Series>, FigureError> {
     let mut fig6 = Vec::new();
-    let y0 = grasp.state.position.y * 1e3;
-    let c90 = hold_curve(&model, &grasp, std::f64::consts::FRAC_PI_2, &opts);
+    let c90 = hold_curve(model, grasp, std::f64::consts::FRAC_PI_2, opts);
     fig6.push((
         "static model".to_string(),
         c90.points
@@ -155,50 +220,29 @@ pub fn figure_data(s: &Scenario, req: &FigureRequest) -> Result<FigureData, Figu
             .collect(),
     ));
     if req.rig {
-        let setup = PullSetup::for_scenario(s, std::f64::consts::FRAC_PI_2, None);
+        let setup = PullSetup {
+            progress: &*req.progress,
+            ..PullSetup::new(
+                &s.name,
+                &s.hand,
+                s.object_radius_m,
+                &s.pull,
+                std::f64::consts::FRAC_PI_2,
+            )
+        };
         let run =
             run_pull(&setup, &s.rig, &mut NoSink).map_err(|e| FigureError::Data(e.to_string()))?;
         fig6.push((
-            format!("virtual rig ({})", s.rig.contact_model.as_str()),
+            format!("virtual rig ({})", s.rig.contact_model),
             run.samples
                 .iter()
                 .map(|p| (p.object.y * 1e3, p.force_u_n))
                 .collect(),
         ));
     }
+    let y0 = grasp.state.position.y * 1e3;
     for m in &req.measured {
         fig6.push(read_measured(m, y0)?);
     }
-    // Figs. 7 and 9.
-    let grid = Grid::for_model(&model, req.field_nx, req.field_ny);
-    let field = work_field(&model, &grasp, &grid);
-    let saddle = pinch_equilibrium(&model, &grasp);
-    // F_h against W.
-    let w = weakest_direction(
-        &model,
-        &grasp,
-        &weakest_grid_rad(s),
-        1e-4f64.to_radians(),
-        &opts,
-    )
-    .ok_or_else(|| FigureError::Data("no directions".into()))?;
-    let fh_vs_w = vec![(
-        "refined F_h".to_string(),
-        w.grid.iter().map(|&(a, f)| (a.to_degrees(), f)).collect(),
-    )];
-    Ok(FigureData {
-        scenario: s.name.clone(),
-        fig5,
-        fig5_events,
-        fig5_ends,
-        fig6,
-        field,
-        grasp_mm: (grasp.state.position.x * 1e3, grasp.state.position.y * 1e3),
-        saddle_mm: saddle.map(|s| (s.position.x * 1e3, s.position.y * 1e3)),
-        trajectories,
-        fig8,
-        fh_vs_w,
-        weakest: (w.angle_rad.to_degrees(), w.f_h_refined_n),
-        curves,
-    })
+    Ok(fig6)
 }

@@ -21,20 +21,31 @@ pub use data::{figure_data, FigureData, FigureRequest};
 /// Why a figure could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum FigureError {
+    /// plotters could not draw a figure.
     #[error("{path}: {what}")]
-    Draw { path: PathBuf, what: String },
+    Draw {
+        /// The file being drawn.
+        path: PathBuf,
+        /// What plotters said.
+        what: String,
+    },
+    /// A figure file or its folder could not be written.
     #[error("{path}: {source}")]
     Io {
+        /// The file or folder.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: std::io::Error,
     },
+    /// The data of a figure could not be computed or read.
     #[error("{0}")]
     Data(String),
 }
 
-/// PNG size of every figure (px).
+/// PNG width of every figure (px).
 pub const WIDTH: u32 = 1000;
+/// PNG height of every figure (px).
 pub const HEIGHT: u32 = 700;
 
 static FONT: Once = Once::new();
@@ -248,6 +259,8 @@ pub fn transition_segments(field: &WorkField) -> Vec<((f64, f64), (f64, f64))> {
     out
 }
 
+/// Fig. 7 (`contours`: the shaded work field with contour lines) or Fig. 9 (the contact-type
+/// transition lines), each with the trajectories, the stable grasp and the pinch saddle.
 fn field_chart<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -264,62 +277,72 @@ fn field_chart<DB: DrawingBackend>(
         "X_obj (mm)",
         "Y_obj (mm)",
     )?;
-    let grid: &Grid = &f.grid;
     if contours {
-        // Shade the work (clipped at the 90th percentile), then contour lines.
-        let mut vals: Vec<f64> = f.work_j.iter().copied().filter(|v| v.is_finite()).collect();
-        vals.sort_by(f64::total_cmp);
-        let top = vals
-            .get(vals.len() * 9 / 10)
-            .copied()
-            .unwrap_or(1.0)
-            .max(1e-12);
-        let nx = grid.x_m.len();
-        let cells = (0..grid.y_m.len().saturating_sub(1)).flat_map(|iy| {
-            (0..nx.saturating_sub(1)).filter_map(move |ix| {
-                let w = f.work_j[iy * nx + ix];
-                w.is_finite().then(|| {
-                    let c = ViridisRGB::get_color_normalized((w / top).clamp(0.0, 1.0), 0.0, 1.0);
-                    Rectangle::new(
-                        [
-                            (grid.x_m[ix] * 1e3, grid.y_m[iy] * 1e3),
-                            (grid.x_m[ix + 1] * 1e3, grid.y_m[iy + 1] * 1e3),
-                        ],
-                        c.mix(0.55).filled(),
-                    )
-                })
-            })
-        });
-        chart.draw_series(cells).map_err(e2s)?;
-        for level in (1..=12).map(|k| top * k as f64 / 12.0) {
-            let segs = contour_segments(f, level);
-            chart
-                .draw_series(segs.into_iter().map(|(a, b)| {
-                    PathElement::new(
-                        vec![(a.0 * 1e3, a.1 * 1e3), (b.0 * 1e3, b.1 * 1e3)],
-                        BLACK.mix(0.6),
-                    )
-                }))
-                .map_err(e2s)?;
-        }
+        shade_work(&mut chart, f)?;
     } else {
         let segs = transition_segments(f);
-        chart
-            .draw_series(segs.into_iter().map(|(a, b)| {
-                PathElement::new(
-                    vec![(a.0 * 1e3, a.1 * 1e3), (b.0 * 1e3, b.1 * 1e3)],
-                    BLACK.stroke_width(2),
-                )
-            }))
-            .map_err(e2s)?;
+        draw_segments(&mut chart, segs, BLACK.stroke_width(2))?;
     }
+    draw_trajectories_and_grasps(&mut chart, d)?;
+    finish(root, &mut chart, SeriesLabelPosition::UpperLeft)
+}
+
+/// The work shaded (clipped at its 90th percentile), then 12 contour lines.
+fn shade_work<DB: DrawingBackend>(chart: &mut Chart<'_, DB>, f: &WorkField) -> DrawResult {
+    let grid: &Grid = &f.grid;
+    let mut vals: Vec<f64> = f.work_j.iter().copied().filter(|v| v.is_finite()).collect();
+    vals.sort_by(f64::total_cmp);
+    let top = vals
+        .get(vals.len() * 9 / 10)
+        .copied()
+        .unwrap_or(1.0)
+        .max(1e-12);
+    let nx = grid.x_m.len();
+    let cells = (0..grid.y_m.len().saturating_sub(1)).flat_map(|iy| {
+        (0..nx.saturating_sub(1)).filter_map(move |ix| {
+            let w = f.work_j[iy * nx + ix];
+            w.is_finite().then(|| {
+                let c = ViridisRGB::get_color_normalized((w / top).clamp(0.0, 1.0), 0.0, 1.0);
+                Rectangle::new(
+                    [
+                        (grid.x_m[ix] * 1e3, grid.y_m[iy] * 1e3),
+                        (grid.x_m[ix + 1] * 1e3, grid.y_m[iy + 1] * 1e3),
+                    ],
+                    c.mix(0.55).filled(),
+                )
+            })
+        })
+    });
+    chart.draw_series(cells).map_err(e2s)?;
+    for level in (1..=12).map(|k| top * k as f64 / 12.0) {
+        draw_segments(chart, contour_segments(f, level), BLACK.mix(0.6).into())?;
+    }
+    Ok(())
+}
+
+/// Line segments given in m, drawn in mm.
+fn draw_segments<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    segs: Vec<((f64, f64), (f64, f64))>,
+    style: ShapeStyle,
+) -> DrawResult {
+    chart
+        .draw_series(segs.into_iter().map(|(a, b)| {
+            PathElement::new(vec![(a.0 * 1e3, a.1 * 1e3), (b.0 * 1e3, b.1 * 1e3)], style)
+        }))
+        .map_err(e2s)?;
+    Ok(())
+}
+
+/// The hold curves' object paths, the stable grasp (×) and the pinch saddle (○).
+fn draw_trajectories_and_grasps<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    d: &FigureData,
+) -> DrawResult {
     for (i, (name, pts)) in d.trajectories.iter().enumerate() {
         let color = SERIES[i % SERIES.len()];
         chart
-            .draw_series(LineSeries::new(
-                pts.iter().map(|&(x, y)| (x, y)),
-                color.stroke_width(3),
-            ))
+            .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(3)))
             .map_err(e2s)?
             .label(name.as_str())
             .legend(move |(x, y)| {
@@ -347,7 +370,7 @@ fn field_chart<DB: DrawingBackend>(
             .label("pinch grasp (saddle)")
             .legend(|(x, y)| Circle::new((x + 10, y), 6, RED.stroke_width(3)));
     }
-    finish(root, &mut chart, SeriesLabelPosition::UpperLeft)
+    Ok(())
 }
 
 /// One figure: its file stem and how to draw it.

@@ -1,12 +1,21 @@
-//! Recordings of pull tests: MCAP (JSON messages with JSON schemas, for Foxglove and for the
-//! project's own readers). A recording is written under a temporary name and appears under its
-//! final name only when it is complete (or, after a failure, finished and marked incomplete);
-//! an existing recording is never overwritten unless asked to.
+//! Writers and readers of the project's files: recordings of pull tests behind one
+//! [`Recorder`] trait (MCAP: JSON messages with JSON schemas, for Foxglove and the project's own
+//! readers; Rerun `.rrd` with the `rerun` feature; [`NullRecorder`] for none), and curves read
+//! from recordings and CSV files ([`read_curve`]). A recording is written under a temporary name
+//! and appears under its final name only when it is complete (or, after a failure, finished and
+//! marked incomplete); an existing recording is never overwritten unless asked to.
 
+mod curves;
 pub mod mcap;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 
+pub use curves::{read_curve, read_curve_csv, CurveError};
+
+use crate::model::ContactEvent;
+use crate::rig::{RigSample, SampleSink};
+use crate::statics::HoldCurve;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The handrig version recorded with results.
@@ -17,22 +26,137 @@ pub const RAPIER_VERSION: &str = env!("HANDRIG_RAPIER_VERSION");
 /// Why a recording could not be written.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
+    /// A file could not be written, read or published.
     #[error("{path}: {source}")]
     Io {
+        /// The file.
         path: PathBuf,
+        /// What the system said.
         #[source]
         source: std::io::Error,
     },
+    /// The MCAP library refused.
     #[error("{path}: MCAP: {source}")]
     Mcap {
+        /// The file.
         path: PathBuf,
+        /// What the MCAP library said.
         #[source]
         source: ::mcap::McapError,
     },
+    /// A file that is not what a handrig recording holds.
     #[error("{path}: not a handrig recording: {what}")]
-    Format { path: PathBuf, what: String },
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with it.
+        what: String,
+    },
+    /// `--spawn` without a viewer.
     #[error("cannot start the Rerun viewer: {what}\n{hint}")]
-    Viewer { what: String, hint: String },
+    Viewer {
+        /// Why it did not start.
+        what: String,
+        /// How to install one.
+        hint: String,
+    },
+}
+
+/// A recording's file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Format {
+    /// MCAP with JSON messages (Foxglove).
+    Mcap,
+    /// Rerun `.rrd`.
+    Rerun,
+}
+
+/// A finished, published recording.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Published {
+    /// Its format.
+    pub format: Format,
+    /// Where it is.
+    pub path: PathBuf,
+}
+
+/// How a run ended, for the recordings' metadata.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outcome {
+    /// The run finished (not failed or interrupted).
+    pub complete: bool,
+    /// One line on the result or the error.
+    pub status: String,
+    /// Key-value metadata: the scenario, the settings, the results (formats that have a
+    /// metadata record store it there).
+    pub metadata: BTreeMap<String, String>,
+}
+
+/// A recording of one pull: it takes the static curve before the pull, every sample while the
+/// rig runs, the contact events after it, and is finished once with the outcome.
+pub trait Recorder: SampleSink {
+    /// The static model's curve of the same direction; `speed_m_per_s` maps its u to time.
+    fn static_curve(&mut self, curve: &HoldCurve, speed_m_per_s: f64) -> std::io::Result<()>;
+    /// The rig's contact events.
+    fn events(&mut self, events: &[ContactEvent]) -> std::io::Result<()>;
+    /// Finish and publish; `None` when nothing was written.
+    fn finish(self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError>;
+}
+
+/// Records nothing.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NullRecorder;
+
+impl SampleSink for NullRecorder {
+    fn sample(&mut self, _s: &RigSample) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Recorder for NullRecorder {
+    fn static_curve(&mut self, _c: &HoldCurve, _speed_m_per_s: f64) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn events(&mut self, _events: &[ContactEvent]) -> std::io::Result<()> {
+        Ok(())
+    }
+    fn finish(self: Box<Self>, _outcome: &Outcome) -> Result<Option<Published>, RecordError> {
+        Ok(None)
+    }
+}
+
+/// Several recorders of one pull, fed the same data.
+#[derive(Default)]
+pub struct Recorders(pub Vec<Box<dyn Recorder>>);
+
+impl SampleSink for Recorders {
+    fn sample(&mut self, s: &RigSample) -> std::io::Result<()> {
+        self.0.iter_mut().try_for_each(|r| r.sample(s))
+    }
+}
+
+impl Recorders {
+    /// Give every recorder the static curve.
+    pub fn static_curve(&mut self, curve: &HoldCurve, speed_m_per_s: f64) -> std::io::Result<()> {
+        self.0
+            .iter_mut()
+            .try_for_each(|r| r.static_curve(curve, speed_m_per_s))
+    }
+
+    /// Give every recorder the events.
+    pub fn events(&mut self, events: &[ContactEvent]) -> std::io::Result<()> {
+        self.0.iter_mut().try_for_each(|r| r.events(events))
+    }
+
+    /// Finish every recorder, in order; the published files.
+    pub fn finish(self, outcome: &Outcome) -> Result<Vec<Published>, RecordError> {
+        let mut out = Vec::new();
+        for r in self.0 {
+            out.extend(r.finish(outcome)?);
+        }
+        Ok(out)
+    }
 }
 
 /// The temporary name a recording is written under until it is published as `target`: hidden,

@@ -3,7 +3,7 @@
 //! (`u_um`, displacement in micrometres: Rerun timelines are integers),
 //!
 //! - `rig/palm` (static), `rig/phalanges/L1..`, `rig/disc`, `rig/carriage`, `rig/contacts`,
-//!   `rig/contact_forces` (arrows, 10 mm per N), `rig/pull` (the pull direction), in mm with y up
+//!   `rig/contact_forces` (arrows, [`ARROW_MM_PER_N`]), `rig/pull` (the pull direction), in mm with y up
 //!   (logged as −y: Rerun's 2D views point y down);
 //! - `plots/force/rig` and `plots/force/static` (the load cell and the static model's force at
 //!   the same displacement, one plot), `plots/contacts/L1..` (per-phalanx contact forces, like the
@@ -12,10 +12,12 @@
 //!
 //! with a blueprint that opens on the 2D rig view beside the two plots.
 
-use super::{publish, temp_path, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
-use crate::hand::Hand;
+use super::{publish, temp_path, Format, Outcome, Published, RecordError, Recorder};
+use super::{HANDRIG_VERSION, RAPIER_VERSION};
+use crate::math::Vec2;
+use crate::model::{ContactEvent, Hand, Side};
 use crate::rig::{RigSample, SampleSink};
-use crate::statics::hold::HoldCurve;
+use crate::statics::HoldCurve;
 use rerun::blueprint::{
     Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
 };
@@ -25,8 +27,9 @@ use rerun::{
 };
 use std::path::{Path, PathBuf};
 
-/// The Rerun SDK version the recordings are written with (the viewer must match).
-pub const RERUN_VERSION: &str = "0.36.3";
+/// The Rerun SDK version the recordings are written with (the viewer must match), read from
+/// Cargo.lock by the build script: Cargo.toml's pin is the one place it is written.
+pub const RERUN_VERSION: &str = env!("HANDRIG_RERUN_VERSION");
 
 /// The install hint printed when no viewer can be started.
 pub fn viewer_install_hint() -> String {
@@ -34,6 +37,9 @@ pub fn viewer_install_hint() -> String {
         "install the matching Rerun viewer with `pip install rerun-sdk=={RERUN_VERSION}` or `cargo install rerun-cli --version {RERUN_VERSION} --locked`, so that `rerun` is on PATH"
     )
 }
+
+/// Contact-force arrows in the rig view: this many mm per N.
+pub const ARROW_MM_PER_N: f64 = 10.0;
 
 fn rr_err(path: &Path, e: impl std::fmt::Display) -> RecordError {
     RecordError::Format {
@@ -62,8 +68,24 @@ fn blueprint() -> Blueprint {
     .with_time_panel(TimePanel::new().with_timeline("sim_time"))
 }
 
-fn p(v: crate::statics::Vec2) -> [f32; 2] {
+/// A point in the view: mm, y logged as −y (Rerun's 2D views point y down).
+fn p(v: Vec2) -> [f32; 2] {
     [(v.x * 1e3) as f32, -(v.y * 1e3) as f32]
+}
+
+/// What a Rerun recording shows and where it is streamed besides its file.
+#[derive(Clone, Copy, Debug)]
+pub struct RrdScene<'a> {
+    /// The recording id (fixed per scenario and direction, so two runs match).
+    pub id: &'a str,
+    /// The hand drawn.
+    pub hand: &'a Hand,
+    /// r_obj (m).
+    pub radius_m: f64,
+    /// W (rad).
+    pub angle_rad: f64,
+    /// Also stream live to a spawned viewer.
+    pub spawn: bool,
 }
 
 /// Writes one pull test to `<dir>/<stem>.rrd` through a temporary file, and optionally streams
@@ -84,12 +106,15 @@ impl RrdRecorder {
     pub fn create(
         target: &Path,
         force: bool,
-        spawn: bool,
-        id: &str,
-        hand: &Hand,
-        radius_m: f64,
-        angle_rad: f64,
+        scene: &RrdScene,
     ) -> Result<RrdRecorder, RecordError> {
+        let RrdScene {
+            id,
+            hand,
+            radius_m,
+            angle_rad,
+            spawn,
+        } = *scene;
         let tmp = temp_path(target)?;
         let builder = || {
             RecordingStreamBuilder::new("handrig")
@@ -181,25 +206,19 @@ impl RrdRecorder {
         Ok(())
     }
 
-    /// The static curve whose force is logged beside the load cell.
-    pub fn static_curve(&mut self, curve: &HoldCurve) {
-        self.static_curve = Some(curve.clone());
-    }
-
-    fn log_sample(&self, s: &RigSample) -> rerun::RecordingStreamResult<()> {
-        let n = self.hand.phalanges();
+    /// The phalanx outlines by forward kinematics from the sample's joint angles: (entity path,
+    /// closed outline in view points).
+    fn outlines(&self, s: &RigSample) -> Vec<(String, Vec<[f32; 2]>)> {
         let t = self.hand.thickness_m;
-        // Phalanx outlines by forward kinematics from the joint angles.
         let mut outlines = Vec::new();
-        for (fi, side) in [(0usize, "L"), (1, "R")] {
-            let sgn = if fi == 0 { -1.0 } else { 1.0 };
-            let mut joint = crate::statics::Vec2::new(sgn * self.hand.half_palm_width_m, 0.0);
+        for side in Side::BOTH {
+            let (fi, sgn) = (side.index(), side.sign());
+            let mut joint = Vec2::new(sgn * self.hand.half_palm_width_m, 0.0);
             let mut phi = 0.0;
-            for j in 0..n {
+            for (j, &l) in self.hand.phalanx_lengths_m.iter().enumerate() {
                 phi += s.angles_rad[fi][j];
-                let e = crate::statics::Vec2::new(sgn * phi.cos(), phi.sin());
-                let nrm = crate::statics::Vec2::new(-e.y * sgn, e.x * sgn);
-                let l = self.hand.phalanx_lengths_m[j];
+                let e = Vec2::new(sgn * phi.cos(), phi.sin());
+                let nrm = Vec2::new(-e.y * sgn, e.x * sgn);
                 let c = [
                     joint - nrm * t,
                     joint + e * l - nrm * t,
@@ -207,85 +226,123 @@ impl RrdRecorder {
                     joint + nrm * t,
                     joint - nrm * t,
                 ];
-                outlines.push((format!("rig/phalanges/{side}{}", j + 1), c.map(p).to_vec()));
+                let path = format!("rig/phalanges/{}{}", side.letter(), j + 1);
+                outlines.push((path, c.map(p).to_vec()));
                 joint += e * l;
             }
         }
+        outlines
+    }
+
+    /// The rig view of one sample on one stream: phalanges, disc, carriage, contacts, pull.
+    fn log_rig(
+        &self,
+        rec: &RecordingStream,
+        s: &RigSample,
+        outlines: &[(String, Vec<[f32; 2]>)],
+    ) -> rerun::RecordingStreamResult<()> {
         let mut points = Vec::new();
         let mut arrows = Vec::new();
-        for side in &s.contacts {
-            for c in side.iter().filter(|c| c.force_n > 0.0) {
-                points.push(p(c.point));
-                arrows.push([(c.force.x * 10.0) as f32, -(c.force.y * 10.0) as f32]);
-            }
+        for c in s.contacts.iter().flatten().filter(|c| c.force_n > 0.0) {
+            points.push(p(c.point));
+            arrows.push([
+                (c.force.x * ARROW_MM_PER_N) as f32,
+                -(c.force.y * ARROW_MM_PER_N) as f32,
+            ]);
         }
         let r = (self.radius_m * 1e3) as f32;
         let eu = [
             (self.angle_rad.cos() * 25.0) as f32,
             -(self.angle_rad.sin() * 25.0) as f32,
         ];
-        let static_f = self.static_curve.as_ref().and_then(|c| c.force_at(s.u_m));
-        for rec in &self.streams {
-            rec.set_duration_secs("sim_time", s.t_s);
-            rec.set_time_sequence("u_um", (s.u_m * 1e6).round() as i64);
-            for (path, outline) in &outlines {
+        for (path, outline) in outlines {
+            rec.log(
+                path.as_str(),
+                &LineStrips2D::new([outline.clone()]).with_radii([0.4]),
+            )?;
+        }
+        rec.log(
+            "rig/disc",
+            &Ellipses2D::from_centers_and_half_sizes([p(s.object)], [(r, r)])
+                .with_colors([Color::from_rgb(240, 200, 40)]),
+        )?;
+        rec.log(
+            "rig/carriage",
+            &Points2D::new([p(s.carriage)])
+                .with_radii([2.0])
+                .with_colors([Color::from_rgb(0, 0, 0)]),
+        )?;
+        rec.log(
+            "rig/contacts",
+            &Points2D::new(points.clone())
+                .with_radii([1.5])
+                .with_colors([Color::from_rgb(255, 0, 0)]),
+        )?;
+        rec.log(
+            "rig/contact_forces",
+            &Arrows2D::from_vectors(arrows)
+                .with_origins(points)
+                .with_colors([Color::from_rgb(255, 120, 0)]),
+        )?;
+        rec.log(
+            "rig/pull",
+            &Arrows2D::from_vectors([eu])
+                .with_origins([p(s.carriage)])
+                .with_colors([Color::from_rgb(0, 160, 0)])
+                .with_labels(["pull"]),
+        )
+    }
+
+    /// The plots of one sample on one stream: load cell, static force, per-phalanx forces.
+    fn log_plots(&self, rec: &RecordingStream, s: &RigSample) -> rerun::RecordingStreamResult<()> {
+        rec.log("plots/force/rig", &Scalars::single(s.force_u_n))?;
+        if let Some(f) = self.static_curve.as_ref().and_then(|c| c.force_at(s.u_m)) {
+            rec.log("plots/force/static", &Scalars::single(f))?;
+        }
+        for side in Side::BOTH {
+            for (j, c) in s.contacts[side.index()].iter().enumerate() {
                 rec.log(
-                    path.as_str(),
-                    &LineStrips2D::new([outline.clone()]).with_radii([0.4]),
+                    format!("plots/contacts/{}{}", side.letter(), j + 1),
+                    &Scalars::single(c.force_n),
                 )?;
-            }
-            rec.log(
-                "rig/disc",
-                &Ellipses2D::from_centers_and_half_sizes([p(s.object)], [(r, r)])
-                    .with_colors([Color::from_rgb(240, 200, 40)]),
-            )?;
-            rec.log(
-                "rig/carriage",
-                &Points2D::new([p(s.carriage)])
-                    .with_radii([2.0])
-                    .with_colors([Color::from_rgb(0, 0, 0)]),
-            )?;
-            rec.log(
-                "rig/contacts",
-                &Points2D::new(points.clone())
-                    .with_radii([1.5])
-                    .with_colors([Color::from_rgb(255, 0, 0)]),
-            )?;
-            rec.log(
-                "rig/contact_forces",
-                &Arrows2D::from_vectors(arrows.clone())
-                    .with_origins(points.clone())
-                    .with_colors([Color::from_rgb(255, 120, 0)]),
-            )?;
-            rec.log(
-                "rig/pull",
-                &Arrows2D::from_vectors([eu])
-                    .with_origins([p(s.carriage)])
-                    .with_colors([Color::from_rgb(0, 160, 0)])
-                    .with_labels(["pull"]),
-            )?;
-            rec.log("plots/force/rig", &Scalars::single(s.force_u_n))?;
-            if let Some(f) = static_f {
-                rec.log("plots/force/static", &Scalars::single(f))?;
-            }
-            for (fi, side) in [(0usize, "L"), (1, "R")] {
-                for (j, c) in s.contacts[fi].iter().enumerate() {
-                    rec.log(
-                        format!("plots/contacts/{side}{}", j + 1),
-                        &Scalars::single(c.force_n),
-                    )?;
-                }
             }
         }
         Ok(())
     }
 
-    /// Finish the file (with `meta/status` saying whether it is complete) and publish it.
-    pub fn finish(self, complete: bool, status: &str) -> Result<PathBuf, RecordError> {
+    fn log_sample(&self, s: &RigSample) -> rerun::RecordingStreamResult<()> {
+        let outlines = self.outlines(s);
+        for rec in &self.streams {
+            rec.set_duration_secs("sim_time", s.t_s);
+            rec.set_time_sequence("u_um", (s.u_m * 1e6).round() as i64);
+            self.log_rig(rec, s, &outlines)?;
+            self.log_plots(rec, s)?;
+        }
+        Ok(())
+    }
+}
+
+impl Recorder for RrdRecorder {
+    /// The static curve's force is logged beside the load cell at every sample.
+    fn static_curve(&mut self, curve: &HoldCurve, _speed_m_per_s: f64) -> std::io::Result<()> {
+        self.static_curve = Some(curve.clone());
+        Ok(())
+    }
+
+    /// The events are in the contact plots already.
+    fn events(&mut self, _events: &[ContactEvent]) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    /// `meta/status` says whether the recording is complete, and why.
+    fn finish(self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError> {
         for rec in &self.streams {
             rec.log_static(
                 "meta/status",
-                &TextDocument::new(format!("complete = {complete}\n{status}")),
+                &TextDocument::new(format!(
+                    "complete = {}\n{}",
+                    outcome.complete, outcome.status
+                )),
             )
             .map_err(|e| rr_err(&self.tmp, e))?;
             rec.flush_blocking().map_err(|e| rr_err(&self.tmp, e))?;
@@ -296,9 +353,13 @@ impl RrdRecorder {
             target,
             force,
             ..
-        } = self;
+        } = *self;
         drop(streams); // dropping the last handle writes the file's footer
-        publish(&tmp, &target, force)
+        let path = publish(&tmp, &target, force)?;
+        Ok(Some(Published {
+            format: Format::Rerun,
+            path,
+        }))
     }
 }
 

@@ -1,9 +1,8 @@
 //! Bodies, joints and colliders of the rig from a [`Hand`], the cable torques, the carriage and
 //! the load cell. One [`RigWorld`] holds the rapier world and the handles into it.
 
-use super::{ContactModel, RigSpec};
-use crate::hand::Hand;
-use crate::statics::Vec2;
+use crate::math::Vec2;
+use crate::model::{ContactModel, Hand, RigSpec, Side};
 use rapier2d::prelude::*;
 use std::collections::HashMap;
 
@@ -37,8 +36,11 @@ pub struct PhalanxContact {
 
 /// The rig's rapier world.
 pub struct RigWorld {
+    /// The rapier world (bodies, colliders, joints, integration parameters).
     pub world: PhysicsWorld,
     n: usize,
+    /// l_j, for the speed bound of the phalanx tips (m).
+    lengths_m: Vec<f64>,
     /// `[finger][phalanx]`: finger 0 = left, 1 = right.
     phalanges: Vec<Vec<RigidBodyHandle>>,
     collider_to_phalanx: HashMap<ColliderHandle, (usize, usize)>,
@@ -52,13 +54,195 @@ pub struct RigWorld {
     palm_collider: ColliderHandle,
 }
 
-/// +1 for the right finger (index 1), −1 for the left (index 0): the mirror of Eq. 4.
-fn side_sign(f: usize) -> f32 {
-    if f == 1 {
-        1.0
-    } else {
-        -1.0
+/// Builds a [`RigWorld`]: the palm, then the left and right fingers, then the object, in this
+/// order (rapier's handles, and so the simulation, depend on it).
+struct Builder<'a> {
+    world: PhysicsWorld,
+    hand: &'a Hand,
+    spec: &'a RigSpec,
+    n: usize,
+    /// Areal density of the plates (kg/m²).
+    density: f32,
+    rolling: bool,
+}
+
+impl<'a> Builder<'a> {
+    fn new(hand: &'a Hand, spec: &'a RigSpec) -> Builder<'a> {
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::ZERO; // the real rig lies in a horizontal plane
+        let soft = SpringCoefficients::new(
+            spec.contact_frequency_hz as f32,
+            spec.contact_damping_ratio as f32,
+        );
+        world.integration_parameters = IntegrationParameters {
+            dt: spec.time_step() as f32,
+            num_solver_iterations: spec.substeps, // = substeps in rapier 0.36
+            num_internal_pgs_iterations: spec.pgs(),
+            contact_softness: soft,
+            static_contact_softness: soft,
+            // A recycled contact keeps a stale point while a disc slides.
+            contact_recycling: false,
+            ..IntegrationParameters::default()
+        };
+        Builder {
+            world,
+            hand,
+            spec,
+            n: hand.phalanges(),
+            density: (spec.density_kg_per_m3 * spec.depth_m) as f32,
+            rolling: spec.contact_model == ContactModel::RollingDiscs,
+        }
     }
+
+    /// The palm: a fixed plate whose surface is y = t_p, between the proximal joints, touching
+    /// only the object, without friction.
+    fn palm(&mut self) -> (RigidBodyHandle, ColliderHandle) {
+        let b = self.hand.half_palm_width_m as f32;
+        let t = self.hand.thickness_m as f32;
+        let palm = self.world.insert_body(RigidBodyBuilder::fixed());
+        let collider = self.world.insert_collider(
+            ColliderBuilder::cuboid(b, t)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .collision_groups(groups(PALM_BIT, OBJECT_BIT)),
+            Some(palm),
+        );
+        (palm, collider)
+    }
+
+    /// One finger on the palm: N phalanges on revolute joints with their limits, posed by the
+    /// relative joint angles `pose` (flexion positive). Returns the bodies and their colliders.
+    fn finger(
+        &mut self,
+        palm: RigidBodyHandle,
+        side: Side,
+        pose: Option<&[Vec<f64>; 2]>,
+    ) -> Vec<(RigidBodyHandle, ColliderHandle)> {
+        let f = side.index();
+        let s = side.sign() as f32;
+        let t = self.hand.thickness_m as f32;
+        let b = self.hand.half_palm_width_m as f32;
+        let mut prev = palm;
+        let mut anchor = Vector::new(s * b, 0.0);
+        let mut joint_pos = Vector::new(s * b, 0.0);
+        let mut phi = 0.0f32;
+        let mut out = Vec::with_capacity(self.n);
+        for j in 0..self.n {
+            let l = self.hand.phalanx_lengths_m[j] as f32;
+            let k = f * self.n + j;
+            phi += pose.map_or(0.0, |p| p[f][j] as f32);
+            let (friction, rule) = if self.rolling {
+                (self.spec.disc_friction as f32, CoefficientCombineRule::Max)
+            } else {
+                (0.0, CoefficientCombineRule::Min)
+            };
+            let (body, col) = self.world.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(joint_pos)
+                    .rotation(s * phi)
+                    .can_sleep(false),
+                // The phalanx: centre line along its length, contact surface at +t.
+                ColliderBuilder::cuboid(l / 2.0, t)
+                    .translation(Vector::new(s * l / 2.0, 0.0))
+                    .density(self.density)
+                    .friction(friction)
+                    .friction_combine_rule(rule)
+                    .collision_groups(groups(
+                        1 << k,
+                        if self.rolling { 1 << k } else { OBJECT_BIT },
+                    )),
+            );
+            let lo = if j == 0 {
+                0.0
+            } else {
+                self.spec.distal_joint_min_rad as f32
+            };
+            let hi = self.spec.joint_max_rad as f32;
+            let limits = match side {
+                Side::Right => [lo, hi],
+                Side::Left => [-hi, -lo],
+            };
+            self.world.insert_impulse_joint(
+                prev,
+                body,
+                RevoluteJointBuilder::new()
+                    .local_anchor1(anchor)
+                    .local_anchor2(Vector::ZERO)
+                    .limits(limits)
+                    .contacts_enabled(false),
+            );
+            out.push((body, col));
+            prev = body;
+            anchor = Vector::new(s * l, 0.0);
+            joint_pos += Vector::new(s * l * phi.cos(), l * phi.sin());
+        }
+        out
+    }
+
+    /// The object at `start`: rolling discs on an axle (the axle carries the mass; each disc is
+    /// thin, turns freely and touches only its own phalanx and the palm), or one frictionless
+    /// disc. Returns the body the carriage holds, the colliders and the discs.
+    fn object(
+        &mut self,
+        start: Vec2,
+        radius_m: f64,
+    ) -> (RigidBodyHandle, Vec<ColliderHandle>, Vec<RigidBodyHandle>) {
+        let r = radius_m as f32;
+        let disc_area = std::f32::consts::PI * r * r;
+        let body = RigidBodyBuilder::dynamic()
+            .translation(gv(start))
+            .lock_rotations()
+            .can_sleep(false);
+        if !self.rolling {
+            let all_phalanx_bits: u32 = (0..2 * self.n).fold(0, |a, k| a | (1 << k));
+            let (body, col) = self.world.insert(
+                body,
+                ColliderBuilder::ball(r)
+                    .density(self.density)
+                    .friction(0.0)
+                    .friction_combine_rule(CoefficientCombineRule::Min)
+                    .collision_groups(groups(OBJECT_BIT, all_phalanx_bits | PALM_BIT)),
+            );
+            return (body, vec![col], Vec::new());
+        }
+        let axle = self
+            .world
+            .insert_body(body.additional_mass(self.density * disc_area));
+        let mut colliders = Vec::new();
+        let mut discs = Vec::new();
+        for k in 0..2 * self.n {
+            let (disc, col) = self.world.insert(
+                RigidBodyBuilder::dynamic()
+                    .translation(gv(start))
+                    .can_sleep(false),
+                ColliderBuilder::ball(r)
+                    .density(self.density / (2 * self.n) as f32)
+                    .friction(self.spec.disc_friction as f32)
+                    .friction_combine_rule(CoefficientCombineRule::Max)
+                    .collision_groups(groups((1 << k) | OBJECT_BIT, (1 << k) | PALM_BIT)),
+            );
+            self.world.insert_impulse_joint(
+                axle,
+                disc,
+                RevoluteJointBuilder::new()
+                    .local_anchor1(Vector::ZERO)
+                    .local_anchor2(Vector::ZERO)
+                    .contacts_enabled(false),
+            );
+            colliders.push(col);
+            discs.push(disc);
+        }
+        (axle, colliders, discs)
+    }
+}
+
+/// Collision groups: membership `member`, colliding with `filter` (both must agree).
+fn groups(member: u32, filter: u32) -> InteractionGroups {
+    InteractionGroups::new(
+        Group::from_bits_retain(member),
+        Group::from_bits_retain(filter),
+        InteractionTestMode::And,
+    )
 }
 
 impl RigWorld {
@@ -72,173 +256,24 @@ impl RigWorld {
         object_start: Vec2,
         pose: Option<&[Vec<f64>; 2]>,
     ) -> RigWorld {
-        let n = hand.phalanges();
-        let mut world = PhysicsWorld::new();
-        world.gravity = Vector::ZERO; // the real rig lies in a horizontal plane
-        let soft = SpringCoefficients::new(
-            spec.contact_frequency_hz as f32,
-            spec.contact_damping_ratio as f32,
-        );
-        let ip = IntegrationParameters {
-            dt: spec.time_step() as f32,
-            num_solver_iterations: spec.substeps, // = substeps in rapier 0.36
-            num_internal_pgs_iterations: spec.pgs(),
-            contact_softness: soft,
-            static_contact_softness: soft,
-            // A recycled contact keeps a stale point while a disc slides.
-            contact_recycling: false,
-            ..IntegrationParameters::default()
-        };
-        world.integration_parameters = ip;
-
-        let density = (spec.density_kg_per_m3 * spec.depth_m) as f32; // areal, kg/m²
-        let t = hand.thickness_m as f32;
-        let b = hand.half_palm_width_m as f32;
-        let all_phalanx_bits: u32 = (0..2 * n).fold(0, |a, k| a | (1 << k));
-
-        // Palm: a fixed plate whose surface is y = t_p, between the proximal joints.
-        let palm = world.insert_body(RigidBodyBuilder::fixed());
-        let palm_collider = world.insert_collider(
-            ColliderBuilder::cuboid(b, t)
-                .friction(0.0)
-                .friction_combine_rule(CoefficientCombineRule::Min)
-                .collision_groups(InteractionGroups::new(
-                    Group::from_bits_retain(PALM_BIT),
-                    Group::from_bits_retain(OBJECT_BIT),
-                    InteractionTestMode::And,
-                )),
-            Some(palm),
-        );
-
-        let rolling = spec.contact_model == ContactModel::RollingDiscs;
+        let mut b = Builder::new(hand, spec);
+        let (palm, palm_collider) = b.palm();
         let mut phalanges = vec![Vec::new(), Vec::new()];
         let mut collider_to_phalanx = HashMap::new();
-        for f in 0..2 {
-            let s = side_sign(f);
-            let mut prev = palm;
-            let mut anchor = Vector::new(s * b, 0.0);
-            let mut joint_pos = Vector::new(s * b, 0.0);
-            let mut phi = 0.0f32;
-            for j in 0..n {
-                let l = hand.phalanx_lengths_m[j] as f32;
-                let k = f * n + j;
-                phi += pose.map_or(0.0, |p| p[f][j] as f32);
-                let (body, col) = world.insert(
-                    RigidBodyBuilder::dynamic()
-                        .translation(joint_pos)
-                        .rotation(s * phi)
-                        .can_sleep(false),
-                    // The phalanx: centre line along its length, contact surface at +t.
-                    ColliderBuilder::cuboid(l / 2.0, t)
-                        .translation(Vector::new(s * l / 2.0, 0.0))
-                        .density(density)
-                        .friction(if rolling {
-                            spec.disc_friction as f32
-                        } else {
-                            0.0
-                        })
-                        .friction_combine_rule(if rolling {
-                            CoefficientCombineRule::Max
-                        } else {
-                            CoefficientCombineRule::Min
-                        })
-                        .collision_groups(InteractionGroups::new(
-                            Group::from_bits_retain(1 << k),
-                            Group::from_bits_retain(if rolling { 1 << k } else { OBJECT_BIT }),
-                            InteractionTestMode::And,
-                        )),
-                );
-                let lo = if j == 0 {
-                    0.0
-                } else {
-                    spec.distal_joint_min_rad as f32
-                };
-                let hi = spec.joint_max_rad as f32;
-                let limits = if f == 1 { [lo, hi] } else { [-hi, -lo] };
-                world.insert_impulse_joint(
-                    prev,
-                    body,
-                    RevoluteJointBuilder::new()
-                        .local_anchor1(anchor)
-                        .local_anchor2(Vector::ZERO)
-                        .limits(limits)
-                        .contacts_enabled(false),
-                );
-                phalanges[f].push(body);
-                collider_to_phalanx.insert(col, (f, j));
-                prev = body;
-                anchor = Vector::new(s * l, 0.0);
-                joint_pos += Vector::new(s * l * phi.cos(), l * phi.sin());
+        for side in Side::BOTH {
+            for (j, (body, col)) in b.finger(palm, side, pose).into_iter().enumerate() {
+                phalanges[side.index()].push(body);
+                collider_to_phalanx.insert(col, (side.index(), j));
             }
         }
-
-        // The object.
-        let r = radius_m as f32;
-        let disc_area = std::f32::consts::PI * r * r;
-        let mut object_colliders = Vec::new();
-        let mut discs = Vec::new();
-        let object = if rolling {
-            // The axle carries the object's mass; each disc is thin and turns freely on it.
-            let axle = world.insert_body(
-                RigidBodyBuilder::dynamic()
-                    .translation(gv(object_start))
-                    .lock_rotations()
-                    .additional_mass(density * disc_area)
-                    .can_sleep(false),
-            );
-            for k in 0..2 * n {
-                let (disc, col) = world.insert(
-                    RigidBodyBuilder::dynamic()
-                        .translation(gv(object_start))
-                        .can_sleep(false),
-                    ColliderBuilder::ball(r)
-                        .density(density / (2 * n) as f32)
-                        .friction(spec.disc_friction as f32)
-                        .friction_combine_rule(CoefficientCombineRule::Max)
-                        .collision_groups(InteractionGroups::new(
-                            Group::from_bits_retain((1 << k) | OBJECT_BIT),
-                            Group::from_bits_retain((1 << k) | PALM_BIT),
-                            InteractionTestMode::And,
-                        )),
-                );
-                world.insert_impulse_joint(
-                    axle,
-                    disc,
-                    RevoluteJointBuilder::new()
-                        .local_anchor1(Vector::ZERO)
-                        .local_anchor2(Vector::ZERO)
-                        .contacts_enabled(false),
-                );
-                object_colliders.push(col);
-                discs.push(disc);
-            }
-            axle
-        } else {
-            let (body, col) = world.insert(
-                RigidBodyBuilder::dynamic()
-                    .translation(gv(object_start))
-                    .lock_rotations()
-                    .can_sleep(false),
-                ColliderBuilder::ball(r)
-                    .density(density)
-                    .friction(0.0)
-                    .friction_combine_rule(CoefficientCombineRule::Min)
-                    .collision_groups(InteractionGroups::new(
-                        Group::from_bits_retain(OBJECT_BIT),
-                        Group::from_bits_retain(all_phalanx_bits | PALM_BIT),
-                        InteractionTestMode::And,
-                    )),
-            );
-            object_colliders.push(col);
-            body
-        };
-
-        let torques = (0..n)
+        let (object, object_colliders, discs) = b.object(object_start, radius_m);
+        let torques = (0..b.n)
             .map(|j| hand.pulley_radii_m[j] * hand.cable_tension_n)
             .collect();
         RigWorld {
-            world,
-            n,
+            world: b.world,
+            n: b.n,
+            lengths_m: hand.phalanx_lengths_m.clone(),
             phalanges,
             collider_to_phalanx,
             object,
@@ -258,8 +293,8 @@ impl RigWorld {
     /// The cable: joint j gets τ_j = r_j F_a in flexion, as +τ_j on phalanx j and −τ_j on the
     /// body before it (the fixed palm for j = 1). rapier keeps user torques until reset.
     pub fn apply_cable(&mut self) {
-        for f in 0..2 {
-            let s = side_sign(f) as f64;
+        for side in Side::BOTH {
+            let (f, s) = (side.index(), side.sign());
             for j in 0..self.n {
                 let own = self.torques[j];
                 let next = if j + 1 < self.n {
@@ -306,7 +341,7 @@ impl RigWorld {
 
     /// Relative joint angles θ_j of finger `f` (0 left, 1 right), flexion positive (rad).
     pub fn angles(&self, f: usize) -> Vec<f64> {
-        let s = side_sign(f) as f64;
+        let s = Side::BOTH[f].sign();
         let mut prev = 0.0;
         self.phalanges[f]
             .iter()
@@ -332,14 +367,15 @@ impl RigWorld {
         v2(self.world.bodies[self.object].linvel()).norm()
     }
 
-    /// Largest speed of a phalanx tip or the object (m/s): the runaway check.
+    /// Largest speed of the object or a phalanx tip (m/s), the runaway check: a phalanx's body
+    /// origin is its joint, so no point of it is faster than |v| + |ω| l_j.
     pub fn max_speed(&self) -> f64 {
         let mut m = self.object_speed();
         for f in 0..2 {
-            for &h in &self.phalanges[f] {
+            for (j, &h) in self.phalanges[f].iter().enumerate() {
                 let b = &self.world.bodies[h];
                 let w = (b.angvel() as f64).abs();
-                m = m.max(v2(b.linvel()).norm() + w * 0.2);
+                m = m.max(v2(b.linvel()).norm() + w * self.lengths_m[j]);
             }
         }
         m

@@ -1,12 +1,18 @@
-//! The pull-test sequence (section 5.2): the fingers close on the free object until it settles,
-//! then a kinematic carriage pulls it along W at constant speed until every contact is lost (or
-//! the maximum travel), while the load cell is sampled like the rig's 100 Hz DAQ.
+//! The pull-test sequence (section 5.2), as named stages: **grasp** (the fingers close on the
+//! free object until it settles), **attach** (the carriage takes the object), **pull** (the
+//! carriage moves along W at constant speed until every contact is lost, or the maximum travel,
+//! while the load cell is sampled like the rig's 100 Hz DAQ), then **snap and peak** (where the
+//! quasi-static part ends and the largest force before it).
 
 use super::build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
-use super::{RigError, RigSpec};
-use crate::hand::Hand;
-use crate::statics::{ContactSet, Policy, StaticModel, Vec2};
+use super::daq::{touching_contacts, Daq, DaqMean, Touch};
+use super::RigError;
+use crate::math::{peak, Vec2};
+use crate::model::{ContactEvent, Contacts, Hand, PullSpec, RigSpec};
+use crate::progress::{Progress, Silent, Task};
+use crate::statics::{Policy, StaticModel};
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// One load-cell sample: the average over the simulation steps since the previous sample.
@@ -14,15 +20,18 @@ use std::time::Instant;
 pub struct RigSample {
     /// Simulation time since the pull started (s).
     pub t_s: f64,
-    /// Carriage travel along e_u (m) and the object's free displacement along e_v (m).
+    /// Carriage travel along e_u (m).
     pub u_m: f64,
+    /// The object's free displacement along e_v (m).
     pub v_m: f64,
     /// Load cell: force the carriage applies to the object along e_u (the disturbing force F,
-    /// positive when the fingers pull the object back) and along e_v (N).
+    /// positive when the fingers pull the object back) (N).
     pub force_u_n: f64,
+    /// Load cell along e_v (N).
     pub force_v_n: f64,
-    /// Object centre and carriage position (m).
+    /// Object centre (m).
     pub object: Vec2,
+    /// Carriage position (m).
     pub carriage: Vec2,
     /// θ_j of [left, right] finger, flexion positive (rad).
     pub angles_rad: [Vec<f64>; 2],
@@ -35,40 +44,11 @@ pub struct RigSample {
 }
 
 impl RigSample {
-    /// Touching phalanges as in the static model, e.g. "L12/R12".
-    pub fn contacts_label(&self) -> String {
-        touch_label(&self.touching, self.palm_force_n)
+    /// The touching phalanges as the static model labels them, with the palm when it pushes on
+    /// the object: e.g. "L12/R12".
+    pub fn contacts(&self) -> Contacts {
+        touching_contacts(&self.touching, self.palm_force_n > 0.0)
     }
-}
-
-/// The static model's contact label ([`ContactSet::label`]) of the rig's touching phalanges,
-/// with "/P" when the palm pushes on the object.
-fn touch_label(touching: &[Vec<bool>; 2], palm_force_n: f64) -> String {
-    let set = |t: &Vec<bool>| {
-        ContactSet(
-            t.iter()
-                .enumerate()
-                .filter(|(_, &on)| on)
-                .fold(0, |bits, (j, _)| bits | 1 << j),
-        )
-        .label(t.len())
-    };
-    let mut s = format!("L{}/R{}", set(&touching[0]), set(&touching[1]));
-    if palm_force_n > 0.0 {
-        s.push_str("/P");
-    }
-    s
-}
-
-/// A change of the touching phalanges during the pull.
-#[derive(Clone, Debug)]
-pub struct RigEvent {
-    pub t_s: f64,
-    pub u_m: f64,
-    pub force_n: f64,
-    pub before: String,
-    pub after: String,
-    pub changes: Vec<String>,
 }
 
 impl RigRun {
@@ -80,18 +60,22 @@ impl RigRun {
             .unwrap_or_else(|| self.samples.last().map_or(0.0, |s| s.u_m))
     }
 
-    /// Why the quasi-static part ended: "snap", or the pull's end.
-    pub fn end_reason(&self) -> &'static str {
+    /// Why the quasi-static part ended: "snap", or the pull's end ("released", "max_travel").
+    pub fn end_reason(&self) -> String {
         if self.u_snap_m.is_some() {
-            "snap"
+            SNAP_REASON.to_string()
         } else {
-            self.end.as_str()
+            self.end.to_string()
         }
     }
 }
 
+/// The end reason of a rig curve cut at its snap.
+pub const SNAP_REASON: &str = "snap";
+
 /// Why the pull stopped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RigEnd {
     /// Every contact was lost: the object left the hand.
     Released,
@@ -99,26 +83,29 @@ pub enum RigEnd {
     MaxTravel,
 }
 
-impl RigEnd {
-    pub fn as_str(self) -> &'static str {
-        match self {
-            RigEnd::Released => "released",
-            RigEnd::MaxTravel => "max_travel",
-        }
+impl std::fmt::Display for RigEnd {
+    /// The serde name: `released`, `max_travel`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        crate::model::write_serde_name(self, f)
     }
 }
 
 /// A finished pull.
 #[derive(Clone, Debug)]
 pub struct RigRun {
+    /// W (rad).
     pub angle_rad: f64,
-    /// Where the object settled in the grasp (m), and the touching phalanges there.
+    /// Where the object settled in the grasp (m).
     pub equilibrium: Vec2,
-    pub grasp_contacts: String,
+    /// The touching phalanges there.
+    pub grasp_contacts: Contacts,
     /// Simulated time of the grasp phase (s).
     pub grasp_time_s: f64,
+    /// The load cell's samples, in order.
     pub samples: Vec<RigSample>,
-    pub events: Vec<RigEvent>,
+    /// The contact changes, in order (with their time).
+    pub events: Vec<ContactEvent>,
+    /// Why the pull stopped.
     pub end: RigEnd,
     /// Travel at which every contact was lost (m).
     pub u_release_m: Option<f64>,
@@ -128,15 +115,19 @@ pub struct RigRun {
     /// Largest load-cell force over the quasi-static part of the pull (up to the snap or the
     /// release) and where (N, m).
     pub f_h_n: f64,
+    /// Where the rig's F_h is (m).
     pub u_peak_m: f64,
-    /// Steps of the whole run (grasp and pull), simulated seconds, wall seconds.
+    /// Steps of the whole run (grasp and pull).
     pub steps: u64,
+    /// Simulated seconds of the whole run.
     pub sim_s: f64,
+    /// Wall-clock seconds of the whole run.
     pub wall_s: f64,
 }
 
 /// Where samples go while the rig runs (a recording); an error stops the run.
 pub trait SampleSink {
+    /// Take one sample.
     fn sample(&mut self, s: &RigSample) -> std::io::Result<()>;
 }
 
@@ -150,37 +141,50 @@ impl SampleSink for NoSink {
 }
 
 /// What the pull needs to know of the scenario.
-#[derive(Clone, Debug)]
+#[derive(Clone)]
 pub struct PullSetup<'a> {
+    /// The scenario's name, for errors.
     pub scenario: &'a str,
+    /// The hand.
     pub hand: &'a Hand,
+    /// r_obj (m).
     pub radius_m: f64,
+    /// Carriage speed (m/s).
     pub speed_m_per_s: f64,
+    /// Longest travel (m).
     pub max_travel_m: f64,
+    /// W (rad).
     pub angle_rad: f64,
     /// Set from outside (a signal handler) to stop the run early.
     pub stop: Option<&'a AtomicBool>,
+    /// Where the pull reports its travel.
+    pub progress: &'a dyn Progress,
 }
 
 impl<'a> PullSetup<'a> {
-    /// The pull of scenario `s` along W = `angle_rad`.
-    pub fn for_scenario(
-        s: &'a crate::scenario::Scenario,
+    /// The pull of `hand` holding an object of `radius_m` along W = `angle_rad`, with the
+    /// scenario `name`'s `[pull]` settings; no stop flag and no progress display.
+    pub fn new(
+        name: &'a str,
+        hand: &'a Hand,
+        radius_m: f64,
+        pull: &PullSpec,
         angle_rad: f64,
-        stop: Option<&'a AtomicBool>,
     ) -> PullSetup<'a> {
         PullSetup {
-            scenario: &s.name,
-            hand: &s.hand,
-            radius_m: s.object_radius_m,
-            speed_m_per_s: s.pull.speed_m_per_s,
-            max_travel_m: s.pull.max_travel_m,
+            scenario: name,
+            hand,
+            radius_m,
+            speed_m_per_s: pull.speed_m_per_s,
+            max_travel_m: pull.max_travel_m,
             angle_rad,
-            stop,
+            stop: None,
+            progress: &Silent,
         }
     }
 }
 
+/// Checks every step for a blow-up.
 struct Watch<'a> {
     scenario: &'a str,
     spec: &'a RigSpec,
@@ -220,250 +224,359 @@ fn max_penetration(c: &[Vec<PhalanxContact>]) -> f64 {
         .fold(0.0f64, |m, p| m.max(p.penetration_m))
 }
 
-fn touch_threshold(hand: &Hand) -> f64 {
-    3e-3 * hand.force_scale_n()
-}
-
-/// Run one pull test: grasp, settle, pull along W. Samples go to `sink` as they are taken, so a
-/// failure (a blow-up) leaves everything up to it in the sink.
+/// Run one pull test: grasp → attach → pull, then snap and peak. Samples go to `sink` as they
+/// are taken, so a failure (a blow-up) leaves everything up to it in the sink.
 pub fn run_pull(
     setup: &PullSetup,
     spec: &RigSpec,
     sink: &mut dyn SampleSink,
 ) -> Result<RigRun, RigError> {
     let wall = Instant::now();
-    let hand = setup.hand;
-    let n = hand.phalanges();
-    if n > MAX_RIG_PHALANGES {
-        return Err(RigError::TooManyPhalanges {
-            scenario: setup.scenario.to_string(),
-            n,
-            max: MAX_RIG_PHALANGES,
-        });
-    }
-    let watch = Watch {
-        scenario: setup.scenario,
-        spec,
-    };
-    let dt = spec.time_step();
-    // The fingers start closed on the object held just above the palm (their static contact
-    // configuration there), as when the cable is tensioned around a placed object; then the
-    // object is released and finds its grasp.
-    let start = Vec2::new(0.0, setup.radius_m + hand.thickness_m + spec.start_gap_m);
-    let model = StaticModel::new(hand, setup.radius_m);
-    let pose = model
-        .solve(start, None, Policy::MostClosed)
-        .ok()
-        .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()]);
-    let mut rig = RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref());
-    let mut steps: u64 = 0;
+    let mut run = Run::start(setup, spec)?;
+    run.grasp()?;
+    let attached = run.attach();
+    let (end, mut log) = run.pull(attached, sink)?;
+    Ok(RigRun {
+        wall_s: wall.elapsed().as_secs_f64(),
+        ..log.finish(&run, end)
+    })
+}
 
-    let stopped = || setup.stop.is_some_and(|s| s.load(Ordering::Relaxed));
-    // Grasp phase: the object is free in the plane, damped so that it settles; the fingers close.
-    rig.set_object_damping(20.0);
-    rig.set_phalanx_damping(spec.phalanx_damping_per_s.max(5.0));
-    let mut t = 0.0;
-    let mut calm = 0.0;
-    loop {
-        rig.apply_cable();
-        rig.step();
-        steps += 1;
-        t += dt;
-        let (contacts, _) = rig.contacts();
-        watch.check(&rig, t, 0.0, max_penetration(&contacts))?;
-        if stopped() {
+/// The mutable state of one run: the world and the clock.
+struct Run<'a> {
+    setup: &'a PullSetup<'a>,
+    spec: &'a RigSpec,
+    watch: Watch<'a>,
+    rig: RigWorld,
+    dt: f64,
+    /// Simulated time since the run started (s).
+    t: f64,
+    steps: u64,
+}
+
+/// What the pull stage starts from.
+struct Attached {
+    /// The settled object centre (m).
+    p0: Vec2,
+    /// The touching phalanges there.
+    touch: Touch,
+    grasp_contacts: Contacts,
+    grasp_time_s: f64,
+}
+
+impl<'a> Run<'a> {
+    /// Build the rig with the fingers closed on the object held just above the palm (their
+    /// static contact configuration there), as when the cable is tensioned around a placed
+    /// object.
+    fn start(setup: &'a PullSetup<'a>, spec: &'a RigSpec) -> Result<Run<'a>, RigError> {
+        let hand = setup.hand;
+        let n = hand.phalanges();
+        if n > MAX_RIG_PHALANGES {
+            return Err(RigError::TooManyPhalanges {
+                scenario: setup.scenario.to_string(),
+                n,
+                max: MAX_RIG_PHALANGES,
+            });
+        }
+        let start = Vec2::new(0.0, setup.radius_m + hand.thickness_m + spec.start_gap_m);
+        let pose = StaticModel::new(hand, setup.radius_m)
+            .solve(start, None, Policy::MostClosed)
+            .ok()
+            .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()]);
+        Ok(Run {
+            setup,
+            spec,
+            watch: Watch {
+                scenario: setup.scenario,
+                spec,
+            },
+            rig: RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref()),
+            dt: spec.time_step(),
+            t: 0.0,
+            steps: 0,
+        })
+    }
+
+    fn step(&mut self) {
+        self.rig.apply_cable();
+        self.rig.step();
+        self.steps += 1;
+        self.t += self.dt;
+    }
+
+    /// An error when the caller's stop flag is raised.
+    fn interrupted(&self, t: f64, u_m: f64) -> Result<(), RigError> {
+        if self.setup.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
             return Err(RigError::Interrupted {
-                scenario: setup.scenario.to_string(),
+                scenario: self.setup.scenario.to_string(),
                 time_s: t,
-                u_mm: 0.0,
+                u_mm: u_m * 1e3,
             });
         }
-        let speed = rig.object_speed();
-        calm = if speed < spec.settle_speed_m_per_s {
-            calm + dt
-        } else {
-            0.0
-        };
-        let touching = contacts
-            .iter()
-            .flatten()
-            .filter(|c| c.force_n > 0.0)
-            .count();
-        if t >= 0.5 && calm >= 0.1 && touching > 0 {
-            break;
-        }
-        if t >= spec.grasp_max_time_s {
-            return Err(RigError::NotSettled {
-                scenario: setup.scenario.to_string(),
-                time_s: t,
-                speed_m_per_s: speed,
-                contacts: touching,
-            });
-        }
+        Ok(())
     }
-    // Pull set-up: no damping on the object, the carriage holds it along W, free across W.
-    rig.set_object_damping(0.0);
-    rig.set_phalanx_damping(spec.phalanx_damping_per_s);
-    rig.attach_carriage(setup.angle_rad);
-    let hold_steps = (0.2 / dt).ceil() as u64;
-    for _ in 0..hold_steps {
-        rig.apply_cable();
-        rig.step();
-        steps += 1;
-        t += dt;
-    }
-    let grasp_time_s = t;
-    let p0 = rig.object_position();
-    let eu = Vec2::new(setup.angle_rad.cos(), setup.angle_rad.sin());
-    let ev = Vec2::new(-setup.angle_rad.sin(), setup.angle_rad.cos());
-    let off = touch_threshold(hand);
-    let on = 2.0 * off;
-    let (c0, palm0) = rig.contacts();
-    let mut touching: [Vec<bool>; 2] =
-        [0, 1].map(|f| c0[f].iter().map(|c| c.force_n > on).collect());
-    let grasp_contacts = touch_label(&touching, palm0.norm());
 
-    // Pull phase.
-    let task = crate::progress::start(
-        &format!("pull {:.0}°", setup.angle_rad.to_degrees()),
-        (setup.max_travel_m * 1e4).ceil() as u64,
-    );
-    let mut shown = 0u64;
-    let sample_period = 1.0 / spec.sample_rate_hz;
-    let mut samples: Vec<RigSample> = Vec::new();
-    let mut events = Vec::new();
-    let mut acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0usize); // t, u, v, f_u, f_v, count
-    let mut next_sample = sample_period;
-    let mut k: u64 = 0;
-    let mut released_at: Option<f64> = None;
-    let end = loop {
-        k += 1;
-        let tp = k as f64 * dt;
-        let u_cmd = setup.speed_m_per_s * tp;
-        rig.move_carriage(p0 + eu * u_cmd);
-        rig.apply_cable();
-        rig.step();
-        steps += 1;
-        let f = rig.load_cell();
-        let obj = rig.object_position();
-        acc.0 += tp;
-        acc.1 += u_cmd;
-        acc.2 += (obj - p0).dot(&ev);
-        acc.3 += f.dot(&eu);
-        acc.4 += f.dot(&ev);
-        acc.5 += 1;
-        if tp + 1e-12 < next_sample {
-            if rig.max_speed() > spec.max_speed_m_per_s || rig.non_finite().is_some() {
-                watch.check(&rig, grasp_time_s + tp, u_cmd, 0.0)?;
+    /// The grasp stage: the object, free in the plane and damped, is released; the fingers close
+    /// until it has been calm for `settle_calm_s`, no sooner than `grasp_min_time_s`.
+    fn grasp(&mut self) -> Result<(), RigError> {
+        let spec = self.spec;
+        self.rig.set_object_damping(spec.grasp_object_damping_per_s);
+        self.rig.set_phalanx_damping(
+            spec.phalanx_damping_per_s
+                .max(spec.grasp_min_phalanx_damping_per_s),
+        );
+        let mut calm = 0.0;
+        loop {
+            self.step();
+            let (contacts, _) = self.rig.contacts();
+            self.watch
+                .check(&self.rig, self.t, 0.0, max_penetration(&contacts))?;
+            self.interrupted(self.t, 0.0)?;
+            let speed = self.rig.object_speed();
+            calm = if speed < spec.settle_speed_m_per_s {
+                calm + self.dt
+            } else {
+                0.0
+            };
+            let touching = contacts
+                .iter()
+                .flatten()
+                .filter(|c| c.force_n > 0.0)
+                .count();
+            if self.t >= spec.grasp_min_time_s && calm >= spec.settle_calm_s && touching > 0 {
+                return Ok(());
             }
-            continue;
+            if self.t >= spec.grasp_max_time_s {
+                return Err(RigError::NotSettled {
+                    scenario: self.setup.scenario.to_string(),
+                    time_s: self.t,
+                    speed_m_per_s: speed,
+                    contacts: touching,
+                });
+            }
         }
-        next_sample += sample_period;
-        if stopped() {
-            return Err(RigError::Interrupted {
-                scenario: setup.scenario.to_string(),
-                time_s: grasp_time_s + tp,
-                u_mm: u_cmd * 1e3,
-            });
+    }
+
+    /// The attach stage: no damping on the object, the carriage holds it along W and leaves it
+    /// free across W, steady for `carriage_hold_s`; the touching phalanges are read.
+    fn attach(&mut self) -> Attached {
+        let spec = self.spec;
+        self.rig.set_object_damping(0.0);
+        self.rig.set_phalanx_damping(spec.phalanx_damping_per_s);
+        self.rig.attach_carriage(self.setup.angle_rad);
+        let hold_steps = (spec.carriage_hold_s / self.dt).ceil() as u64;
+        for _ in 0..hold_steps {
+            self.step();
         }
-        let m = acc.5 as f64;
-        let (contacts, palm) = rig.contacts();
-        watch.check(&rig, grasp_time_s + tp, u_cmd, max_penetration(&contacts))?;
-        let before = touch_label(&touching, 0.0);
-        let mut changes = Vec::new();
-        for fi in 0..2 {
-            for j in 0..n {
-                let fj = contacts[fi][j].force_n;
-                let was = touching[fi][j];
-                let now = if was { fj > off } else { fj > on };
-                if now != was {
-                    changes.push(format!(
-                        "{}{} {}",
-                        if fi == 0 { "L" } else { "R" },
-                        j + 1,
-                        if now { "gained" } else { "lost" }
-                    ));
+        let scale = self.setup.hand.force_scale_n();
+        let (c0, palm0) = self.rig.contacts();
+        let touch = Touch::new(spec.touch_on_rel * scale, spec.touch_off_rel * scale, &c0);
+        Attached {
+            p0: self.rig.object_position(),
+            grasp_contacts: touch.contacts(palm0.norm() > 0.0),
+            touch,
+            grasp_time_s: self.t,
+        }
+    }
+
+    /// The pull stage: every step the carriage moves to its commanded travel and the load cell is
+    /// read into the DAQ; every DAQ period a sample is taken, its contact changes found and sent
+    /// to `sink`. Ends `release_travel_m` after the last contact is lost, or at the travel limit.
+    fn pull(
+        &mut self,
+        a: Attached,
+        sink: &mut dyn SampleSink,
+    ) -> Result<(RigEnd, PullLog), RigError> {
+        let setup = self.setup;
+        let mut log = PullLog::new(a, setup);
+        let sample_period = 1.0 / self.spec.sample_rate_hz;
+        let mut next_sample = sample_period;
+        let mut daq = Daq::default();
+        loop {
+            log.pull_steps += 1;
+            let tp = log.pull_steps as f64 * self.dt;
+            let u_cmd = setup.speed_m_per_s * tp;
+            self.rig.move_carriage(log.a.p0 + log.eu * u_cmd);
+            self.step();
+            daq.add(log.reading(&self.rig, tp, u_cmd));
+            let t_run = log.a.grasp_time_s + tp;
+            if tp + 1e-12 < next_sample {
+                if self.rig.max_speed() > self.spec.max_speed_m_per_s
+                    || self.rig.non_finite().is_some()
+                {
+                    self.watch.check(&self.rig, t_run, u_cmd, 0.0)?;
                 }
-                touching[fi][j] = now;
+                continue;
+            }
+            next_sample += sample_period;
+            self.interrupted(t_run, u_cmd)?;
+            let (contacts, palm) = self.rig.contacts();
+            self.watch
+                .check(&self.rig, t_run, u_cmd, max_penetration(&contacts))?;
+            let Some(mean) = daq.take() else { continue };
+            let s = log.sample(&self.rig, mean, contacts, palm.norm());
+            sink.sample(&s)?;
+            log.progress(u_cmd);
+            if let Some(end) = log.push(s, u_cmd, self.spec, setup.max_travel_m) {
+                log.task.finish();
+                return Ok((end, log));
             }
         }
-        let s = RigSample {
-            t_s: acc.0 / m,
-            u_m: acc.1 / m,
-            v_m: acc.2 / m,
-            force_u_n: acc.3 / m,
-            force_v_n: acc.4 / m,
+    }
+}
+
+/// What the pull stage collects.
+struct PullLog {
+    eu: Vec2,
+    ev: Vec2,
+    a: Attached,
+    samples: Vec<RigSample>,
+    events: Vec<ContactEvent>,
+    /// Travel at which the last contact was lost (m), reset when one is gained again.
+    released_at: Option<f64>,
+    pull_steps: u64,
+    task: Arc<dyn Task>,
+    /// Progress shown, in tenths of a millimetre.
+    shown: u64,
+}
+
+impl PullLog {
+    fn new(a: Attached, setup: &PullSetup) -> PullLog {
+        let angle = setup.angle_rad;
+        PullLog {
+            eu: Vec2::new(angle.cos(), angle.sin()),
+            ev: Vec2::new(-angle.sin(), angle.cos()),
+            a,
+            samples: Vec::new(),
+            events: Vec::new(),
+            released_at: None,
+            pull_steps: 0,
+            task: setup.progress.start(
+                &format!("pull {:.0}°", angle.to_degrees()),
+                (setup.max_travel_m * 1e4).ceil() as u64,
+            ),
+            shown: 0,
+        }
+    }
+
+    /// One step's readings: time, commanded travel, the object's free displacement and the load
+    /// cell along and across W.
+    fn reading(&self, rig: &RigWorld, tp: f64, u_cmd: f64) -> DaqMean {
+        let f = rig.load_cell();
+        DaqMean {
+            t_s: tp,
+            u_m: u_cmd,
+            v_m: (rig.object_position() - self.a.p0).dot(&self.ev),
+            force_u_n: f.dot(&self.eu),
+            force_v_n: f.dot(&self.ev),
+        }
+    }
+
+    /// A DAQ sample, and the contact change it shows as an event.
+    fn sample(
+        &mut self,
+        rig: &RigWorld,
+        mean: DaqMean,
+        contacts: Vec<Vec<PhalanxContact>>,
+        palm_force_n: f64,
+    ) -> RigSample {
+        let obj = rig.object_position();
+        let before = self.a.touch.contacts(false);
+        self.a.touch.update(&contacts);
+        let after = self.a.touch.contacts(false);
+        if before != after {
+            self.events.push(ContactEvent {
+                u_m: mean.u_m,
+                force_n: mean.force_u_n,
+                before,
+                after,
+                object_m: Some(obj),
+                t_s: Some(mean.t_s),
+            });
+        }
+        RigSample {
+            t_s: mean.t_s,
+            u_m: mean.u_m,
+            v_m: mean.v_m,
+            force_u_n: mean.force_u_n,
+            force_v_n: mean.force_v_n,
             object: obj,
             carriage: rig.carriage_position().unwrap_or(obj),
             angles_rad: [rig.angles(0), rig.angles(1)],
             contacts: [contacts[0].clone(), contacts[1].clone()],
-            touching: touching.clone(),
-            palm_force_n: palm.norm(),
-        };
-        acc = (0.0, 0.0, 0.0, 0.0, 0.0, 0);
-        if !changes.is_empty() {
-            events.push(RigEvent {
-                t_s: s.t_s,
-                u_m: s.u_m,
-                force_n: s.force_u_n,
-                before,
-                after: touch_label(&touching, 0.0),
-                changes,
-            });
-        }
-        sink.sample(&s)?;
-        let tenths_mm = (u_cmd * 1e4) as u64;
-        if tenths_mm > shown {
-            task.inc(tenths_mm - shown);
-            shown = tenths_mm;
-        }
-        let any = touching.iter().flatten().any(|&b| b);
-        samples.push(s);
-        if any {
-            released_at = None;
-        } else if released_at.is_none() {
-            released_at = Some(u_cmd);
-        }
-        if let Some(ur) = released_at {
-            if u_cmd - ur >= 1e-3 {
-                break RigEnd::Released;
-            }
-        }
-        if u_cmd >= setup.max_travel_m {
-            break RigEnd::MaxTravel;
-        }
-    };
-    task.finish();
-    let u_snap_m = samples
-        .windows(2)
-        .find(|w| {
-            let du = w[1].u_m - w[0].u_m;
-            du > 0.0 && ((w[1].v_m - w[0].v_m) / du).abs() > spec.snap_dv_du
-        })
-        .map(|w| w[0].u_m)
-        .filter(|&u| released_at.is_none_or(|r| u < r));
-    let quasi_static_end = u_snap_m.or(released_at).unwrap_or(f64::INFINITY);
-    let (mut f_h, mut u_peak) = (f64::NEG_INFINITY, 0.0);
-    for s in samples.iter().take_while(|s| s.u_m <= quasi_static_end) {
-        if s.force_u_n > f_h {
-            f_h = s.force_u_n;
-            u_peak = s.u_m;
+            touching: self.a.touch.touching.clone(),
+            palm_force_n,
         }
     }
-    Ok(RigRun {
-        angle_rad: setup.angle_rad,
-        equilibrium: p0,
-        grasp_contacts,
-        grasp_time_s,
-        samples,
-        events,
-        end,
-        u_release_m: released_at,
-        u_snap_m,
-        f_h_n: f_h,
-        u_peak_m: u_peak,
-        steps,
-        sim_s: grasp_time_s + k as f64 * dt,
-        wall_s: wall.elapsed().as_secs_f64(),
-    })
+
+    fn progress(&mut self, u_cmd: f64) {
+        let tenths_mm = (u_cmd * 1e4) as u64;
+        if tenths_mm > self.shown {
+            self.task.inc(tenths_mm - self.shown);
+            self.shown = tenths_mm;
+        }
+    }
+
+    /// Keep a sample; `Some` when the pull ends with it.
+    fn push(
+        &mut self,
+        s: RigSample,
+        u_cmd: f64,
+        spec: &RigSpec,
+        max_travel_m: f64,
+    ) -> Option<RigEnd> {
+        self.samples.push(s);
+        if self.a.touch.any() {
+            self.released_at = None;
+        } else if self.released_at.is_none() {
+            self.released_at = Some(u_cmd);
+        }
+        if self
+            .released_at
+            .is_some_and(|ur| u_cmd - ur >= spec.release_travel_m)
+        {
+            return Some(RigEnd::Released);
+        }
+        (u_cmd >= max_travel_m).then_some(RigEnd::MaxTravel)
+    }
+
+    /// Snap and peak: where the quasi-static part of the pull ends (the first sample pair whose
+    /// |dv/du| exceeds `snap_dv_du`, before the release) and the largest force before it.
+    fn finish(&mut self, run: &Run, end: RigEnd) -> RigRun {
+        let released_at = self.released_at;
+        let snap_dv_du = run.spec.snap_dv_du;
+        let u_snap_m = self
+            .samples
+            .windows(2)
+            .find(|w| {
+                let du = w[1].u_m - w[0].u_m;
+                du > 0.0 && ((w[1].v_m - w[0].v_m) / du).abs() > snap_dv_du
+            })
+            .map(|w| w[0].u_m)
+            .filter(|&u| released_at.is_none_or(|r| u < r));
+        let quasi_static_end = u_snap_m.or(released_at).unwrap_or(f64::INFINITY);
+        let (u_peak, f_h) = peak(
+            self.samples
+                .iter()
+                .take_while(|s| s.u_m <= quasi_static_end)
+                .map(|s| (s.u_m, s.force_u_n)),
+        )
+        .unwrap_or((0.0, f64::NEG_INFINITY));
+        RigRun {
+            angle_rad: run.setup.angle_rad,
+            equilibrium: self.a.p0,
+            grasp_contacts: self.a.grasp_contacts,
+            grasp_time_s: self.a.grasp_time_s,
+            samples: std::mem::take(&mut self.samples),
+            events: std::mem::take(&mut self.events),
+            end,
+            u_release_m: released_at,
+            u_snap_m,
+            f_h_n: f_h,
+            u_peak_m: u_peak,
+            steps: run.steps,
+            sim_s: self.a.grasp_time_s + self.pull_steps as f64 * run.dt,
+            wall_s: 0.0,
+        }
+    }
 }

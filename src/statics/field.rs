@@ -3,14 +3,17 @@
 
 use super::finger::Policy;
 use super::grasp::{stiffness, Grasp};
-use super::roots::brent;
-use super::{HandState, StaticModel, Vec2};
+use super::{HandState, StaticModel};
+use crate::math::{brent, Vec2};
+use crate::progress::{Progress, Task};
 use rayon::prelude::*;
 
 /// A regular grid of object positions (m).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
+    /// X of the columns (m), increasing.
     pub x_m: Vec<f64>,
+    /// Y of the rows (m), increasing.
     pub y_m: Vec<f64>,
 }
 
@@ -49,6 +52,7 @@ pub const NO_CONTACTS: u64 = u64::MAX;
 /// The work field and contact types on a grid (row-major: index = iy * nx + ix).
 #[derive(Clone, Debug)]
 pub struct WorkField {
+    /// The positions.
     pub grid: Grid,
     /// Work needed to move the object from the stable grasp to the point (J), Eq. 12; NaN where
     /// the hand has no equilibrium.
@@ -58,13 +62,14 @@ pub struct WorkField {
 }
 
 impl WorkField {
+    /// The work at column `ix`, row `iy` (J).
     pub fn at(&self, ix: usize, iy: usize) -> f64 {
         self.work_j[iy * self.grid.x_m.len() + ix]
     }
 }
 
 /// Counts a row as done when dropped.
-struct Done<'a>(&'a dyn crate::progress::Task);
+struct Done<'a>(&'a dyn Task);
 
 impl Drop for Done<'_> {
     fn drop(&mut self) {
@@ -79,8 +84,13 @@ fn key(s: &HandState) -> u64 {
 /// The work field over `grid` (Eq. 12: W = V − V_grasp with V = −T_a Σ R_j θ_j): the work along
 /// quasi-static paths from the stable grasp — up and down the column nearest the axis, then out
 /// along each row (rows in parallel) — so that every point is on the branch the object reaches
-/// from the grasp.
-pub fn work_field(model: &StaticModel, grasp: &Grasp, grid: &Grid) -> WorkField {
+/// from the grasp. Rows done are reported to `progress`.
+pub fn work_field(
+    model: &StaticModel,
+    grasp: &Grasp,
+    grid: &Grid,
+    progress: &dyn Progress,
+) -> WorkField {
     let v0 = model.potential_j(&grasp.state);
     let nx = grid.x_m.len();
     let ny = grid.y_m.len();
@@ -104,7 +114,7 @@ pub fn work_field(model: &StaticModel, grasp: &Grasp, grid: &Grid) -> WorkField 
             column[iy] = hint;
         }
     }
-    let task = crate::progress::start("work field", ny as u64);
+    let task = progress.start("work field", ny as u64);
     let rows: Vec<(Vec<f64>, Vec<u64>)> = (0..ny)
         .into_par_iter()
         .map(|iy| {

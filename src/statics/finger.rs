@@ -1,7 +1,7 @@
 //! One finger's equilibrium on an object at a fixed position (paper Eqs. 3-10).
 //!
 //! Conventions (the extracted text lost the signs; these are the ones that reproduce Table 3, see
-//! README "Conventions"):
+//! the module's README):
 //! - the right finger is computed; its proximal joint is J_1 = (+B, 0);
 //! - θ_j are relative joint angles, flexion positive (counter-clockwise), θ = 0 straight along +x;
 //!   φ_j = θ_1 + … + θ_j, phalanx direction e_j = (cos φ_j, sin φ_j), contact-side normal
@@ -17,42 +17,8 @@
 //! The finger is the constrained maximiser of Σ R_j θ_j (the cable potential V = −T_a Σ R_j θ_j),
 //! and the contact forces are its KKT multipliers; the resultant on the object is F_c = −∇V.
 
-use super::roots::brent;
-use crate::hand::{Hand, MAX_PHALANGES};
-use nalgebra::Vector2;
-
-/// A 2D vector in metres or newtons.
-pub type Vec2 = Vector2<f64>;
-
-/// Which phalanges of one finger touch the object (bit j for phalanx j + 1).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct ContactSet(pub u32);
-
-impl ContactSet {
-    /// Whether phalanx `j` (0-based) touches.
-    pub fn contains(self, j: usize) -> bool {
-        self.0 & (1 << j) != 0
-    }
-
-    /// Number of touching phalanges.
-    pub fn count(self) -> usize {
-        self.0.count_ones() as usize
-    }
-
-    /// The 1-based numbers of the touching phalanges, as in the paper ("12" for both of a
-    /// two-phalanx finger; comma separated when N ≥ 10).
-    pub fn label(self, n: usize) -> String {
-        let parts: Vec<String> = (0..n)
-            .filter(|&j| self.contains(j))
-            .map(|j| (j + 1).to_string())
-            .collect();
-        if n >= 10 {
-            parts.join(",")
-        } else {
-            parts.concat()
-        }
-    }
-}
+use crate::math::{brent, solve_linear, Vec2};
+use crate::model::{ContactSet, Hand, MAX_PHALANGES};
 
 /// A solved finger: angles, contact positions, gaps and forces (right-finger frame, SI units).
 #[derive(Clone, Copy, Debug)]
@@ -143,7 +109,10 @@ pub enum NoFingerEquilibrium {
     /// No contact set gives positive forces, contacts on the phalanges, positive gaps and the
     /// fingertip above the palm (Eqs. 7-10, 15). `best_margin` is the least-violated constraint
     /// (relative) among the candidates, or −∞ when no candidate was geometrically possible.
-    NoFeasibleContactSet { best_margin: f64 },
+    NoFeasibleContactSet {
+        /// The least-violated constraint's relative margin.
+        best_margin: f64,
+    },
 }
 
 /// Tolerance on the relative feasibility margins (Eqs. 7-10, 15).
@@ -324,23 +293,8 @@ impl FingerSolver {
                 return Some(bufs[cur]);
             }
             let other = 1 - cur;
-            // Numerical Jacobian of the free-joint residuals (forward differences).
-            let delta = 1e-7;
-            for (q, &jq) in free.iter().enumerate() {
-                let mut xp = x;
-                xp[jq] += delta;
-                let sgn = if self.eval_into(c, set, &xp, &mut r1, &mut bufs[other]) {
-                    1.0
-                } else {
-                    xp[jq] = x[jq] - delta;
-                    if !self.eval_into(c, set, &xp, &mut r1, &mut bufs[other]) {
-                        return None;
-                    }
-                    -1.0
-                };
-                for (i, &ji) in free.iter().enumerate() {
-                    jac[i][q] = sgn * (r1[ji] - res[ji]) / delta;
-                }
+            if !self.jacobian(c, set, free, (&x, &res), &mut jac, &mut bufs[other]) {
+                return None;
             }
             for (i, &ji) in free.iter().enumerate() {
                 dx[i] = -res[ji];
@@ -376,100 +330,128 @@ impl FingerSolver {
         (bufs[cur].residual < 1e-10).then_some(bufs[cur])
     }
 
+    /// The numerical Jacobian of the free-joint residuals at `x` (with residuals `res`), by
+    /// forward differences (backward where a forward step leaves the valid range); false when
+    /// neither side evaluates. `scratch` is overwritten.
+    #[inline]
+    fn jacobian(
+        &self,
+        c: Vec2,
+        set: ContactSet,
+        free: &[usize],
+        (x, res): (&[f64; MAX_PHALANGES], &[f64; MAX_PHALANGES]),
+        jac: &mut [[f64; MAX_PHALANGES]; MAX_PHALANGES],
+        scratch: &mut FingerConfig,
+    ) -> bool {
+        let delta = 1e-7;
+        let mut r1 = [0.0; MAX_PHALANGES];
+        for (q, &jq) in free.iter().enumerate() {
+            let mut xp = *x;
+            xp[jq] += delta;
+            let sgn = if self.eval_into(c, set, &xp, &mut r1, scratch) {
+                1.0
+            } else {
+                xp[jq] = x[jq] - delta;
+                if !self.eval_into(c, set, &xp, &mut r1, scratch) {
+                    return false;
+                }
+                -1.0
+            };
+            for (i, &ji) in free.iter().enumerate() {
+                jac[i][q] = sgn * (r1[ji] - res[ji]) / delta;
+            }
+        }
+        true
+    }
+
     /// All solutions of contact set `set` found without a starting guess: a scan plus Brent for
     /// one free joint, Newton from a grid of seeds for more.
     fn cold_solutions(&self, c: Vec2, set: ContactSet, out: &mut Vec<FingerConfig>) {
         let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
-        let mut res = [0.0; MAX_PHALANGES];
-        let mut theta = [0.0; MAX_PHALANGES];
         match free.len() {
             0 => {
-                if let Some(cfg) = self.eval(c, set, &theta, &mut res) {
+                let mut res = [0.0; MAX_PHALANGES];
+                if let Some(cfg) = self.eval(c, set, &[0.0; MAX_PHALANGES], &mut res) {
                     out.push(cfg);
                 }
             }
-            1 => {
-                // Scan the free angle; bracket sign changes of the torque residual, including
-                // those between a valid sample and the edge of the valid range (where a touching
-                // phalanx stops reaching the object), then refine by Brent.
-                let k = free[0];
-                let steps = 144;
-                let lo = -std::f64::consts::PI * 0.98;
-                let hi = std::f64::consts::PI * 0.98;
-                let mut r2 = [0.0; MAX_PHALANGES];
-                let mut th2 = theta;
-                let mut resid = |x: f64| -> Option<f64> {
-                    th2[k] = x;
-                    self.eval(c, set, &th2, &mut r2).map(|_| r2[k])
-                };
-                let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
-                let mut prev: (f64, Option<f64>) = (lo, resid(lo));
-                for i in 1..=steps {
-                    let th = lo + (hi - lo) * i as f64 / steps as f64;
-                    let cur = (th, resid(th));
-                    match (prev.1, cur.1) {
-                        (Some(fa), Some(fb)) => brackets.push((prev.0, cur.0, fa, fb)),
-                        (Some(_), None) | (None, Some(_)) => {
-                            // the edge of the valid range, from the valid side
-                            let (mut good, mut bad) = if prev.1.is_some() {
-                                (prev.0, cur.0)
-                            } else {
-                                (cur.0, prev.0)
-                            };
-                            for _ in 0..48 {
-                                let mid = 0.5 * (good + bad);
-                                if resid(mid).is_some() {
-                                    good = mid;
-                                } else {
-                                    bad = mid;
-                                }
-                            }
-                            if let Some(fe) = resid(good) {
-                                match (prev.1, cur.1) {
-                                    (Some(fa), None) => brackets.push((prev.0, good, fa, fe)),
-                                    (None, Some(fb)) => brackets.push((good, cur.0, fe, fb)),
-                                    _ => {}
-                                }
-                            }
-                        }
-                        (None, None) => {}
-                    }
-                    prev = cur;
-                }
-                for (a, b, fa, fb) in brackets {
-                    if fa.signum() == fb.signum() {
-                        continue;
-                    }
-                    if let Some(root) = brent(&mut resid, a, b, fa, fb, 1e-15) {
-                        theta[k] = root;
-                        if let Some(cfg) = self.solve_set(c, set, &theta) {
-                            out.push(cfg);
-                        }
+            1 => self.scan_one_free(c, set, free[0], out),
+            _ => self.seed_grid(c, set, &free, out),
+        }
+    }
+
+    /// One free joint `k`: scan its angle, bracket the sign changes of its torque residual
+    /// (including those between a valid sample and the edge of the valid range, where a touching
+    /// phalanx stops reaching the object), then refine each by Brent.
+    fn scan_one_free(&self, c: Vec2, set: ContactSet, k: usize, out: &mut Vec<FingerConfig>) {
+        let steps = 144;
+        let lo = -std::f64::consts::PI * 0.98;
+        let hi = std::f64::consts::PI * 0.98;
+        let mut r2 = [0.0; MAX_PHALANGES];
+        let mut th2 = [0.0; MAX_PHALANGES];
+        let mut resid = |x: f64| -> Option<f64> {
+            th2[k] = x;
+            self.eval(c, set, &th2, &mut r2).map(|_| r2[k])
+        };
+        let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
+        let mut prev: (f64, Option<f64>) = (lo, resid(lo));
+        for i in 1..=steps {
+            let th = lo + (hi - lo) * i as f64 / steps as f64;
+            let cur = (th, resid(th));
+            match (prev.1, cur.1) {
+                (Some(fa), Some(fb)) => brackets.push((prev.0, cur.0, fa, fb)),
+                (Some(fa), None) => {
+                    if let Some((e, fe)) = valid_edge(&mut resid, prev.0, cur.0) {
+                        brackets.push((prev.0, e, fa, fe));
                     }
                 }
+                (None, Some(fb)) => {
+                    if let Some((e, fe)) = valid_edge(&mut resid, cur.0, prev.0) {
+                        brackets.push((e, cur.0, fe, fb));
+                    }
+                }
+                (None, None) => {}
             }
-            m => {
-                let per = ((64f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 8);
-                let total = per.pow(m as u32);
-                let lo = -std::f64::consts::PI * 0.9;
-                let hi = std::f64::consts::PI * 0.9;
-                for idx in 0..total {
-                    let mut rem = idx;
-                    for &k in &free {
-                        let i = rem % per;
-                        rem /= per;
-                        theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
-                    }
-                    if let Some(cfg) = self.solve_set(c, set, &theta) {
-                        let dup = out.iter().any(|o| {
-                            o.set == set
-                                && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
-                        });
-                        if !dup {
-                            out.push(cfg);
-                        }
-                    }
-                }
+            prev = cur;
+        }
+        let mut theta = [0.0; MAX_PHALANGES];
+        for (a, b, fa, fb) in brackets {
+            if fa.signum() == fb.signum() {
+                continue;
+            }
+            let Some(root) = brent(&mut resid, a, b, fa, fb, 1e-15) else {
+                continue;
+            };
+            theta[k] = root;
+            if let Some(cfg) = self.solve_set(c, set, &theta) {
+                out.push(cfg);
+            }
+        }
+    }
+
+    /// Several free joints: Newton from a grid of seeds over their angles, duplicates dropped.
+    fn seed_grid(&self, c: Vec2, set: ContactSet, free: &[usize], out: &mut Vec<FingerConfig>) {
+        let m = free.len();
+        let per = ((64f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 8);
+        let total = per.pow(m as u32);
+        let lo = -std::f64::consts::PI * 0.9;
+        let hi = std::f64::consts::PI * 0.9;
+        let mut theta = [0.0; MAX_PHALANGES];
+        for idx in 0..total {
+            let mut rem = idx;
+            for &k in free {
+                let i = rem % per;
+                rem /= per;
+                theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
+            }
+            let Some(cfg) = self.solve_set(c, set, &theta) else {
+                continue;
+            };
+            let dup = out.iter().any(|o| {
+                o.set == set && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
+            });
+            if !dup {
+                out.push(cfg);
             }
         }
     }
@@ -562,36 +544,84 @@ impl FingerSolver {
     }
 }
 
-/// Solve the m×m system `a x = b` in place (Gaussian elimination, partial pivoting); `b`
-/// receives x. False when singular.
-fn solve_linear(
-    a: &mut [[f64; MAX_PHALANGES]; MAX_PHALANGES],
-    b: &mut [f64; MAX_PHALANGES],
-    m: usize,
-) -> bool {
-    for col in 0..m {
-        let piv = (col..m)
-            .max_by(|&i, &k| a[i][col].abs().total_cmp(&a[k][col].abs()))
-            .unwrap_or(col);
-        if a[piv][col].abs() < 1e-300 || !a[piv][col].is_finite() {
-            return false;
-        }
-        a.swap(col, piv);
-        b.swap(col, piv);
-        for row in (col + 1)..m {
-            let f = a[row][col] / a[col][col];
-            for k in col..m {
-                a[row][k] -= f * a[col][k];
-            }
-            b[row] -= f * b[col];
+/// The edge of the valid range between `good` (valid) and `bad` (invalid) by 48 bisections, and
+/// the residual there; `None` if the edge itself is invalid.
+fn valid_edge(
+    resid: &mut impl FnMut(f64) -> Option<f64>,
+    good: f64,
+    bad: f64,
+) -> Option<(f64, f64)> {
+    let (mut good, mut bad) = (good, bad);
+    for _ in 0..48 {
+        let mid = 0.5 * (good + bad);
+        if resid(mid).is_some() {
+            good = mid;
+        } else {
+            bad = mid;
         }
     }
-    for row in (0..m).rev() {
-        let mut acc = b[row];
-        for k in (row + 1)..m {
-            acc -= a[row][k] * b[k];
-        }
-        b[row] = acc / a[row][row];
+    resid(good).map(|f| (good, f))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn one_phalanx(radius_m: f64) -> (FingerSolver, Hand) {
+        let hand = Hand {
+            half_palm_width_m: 0.03,
+            thickness_m: 0.0085,
+            cable_tension_n: 22.0,
+            phalanx_lengths_m: vec![0.16],
+            pulley_radii_m: vec![0.01],
+        };
+        (FingerSolver::new(&hand, radius_m), hand)
     }
-    b[..m].iter().all(|v| v.is_finite())
+
+    #[test]
+    fn a_touching_phalanx_is_tangent_to_the_object_eq_3() {
+        let (solver, hand) = one_phalanx(0.04);
+        let c = Vec2::new(0.02, 0.09);
+        let cfg = solver.solve(c, None, Policy::MostClosed).unwrap();
+        assert!(cfg.set.contains(0));
+        // C = J + p e + (t + r) n: the centre is r + t from the phalanx's centre line, at p.
+        let d = c - cfg.joints[0];
+        assert!((d.dot(&cfg.dir(0)) - cfg.p[0]).abs() < 1e-12);
+        assert!((d.dot(&cfg.normal(0)) - (hand.thickness_m + 0.04)).abs() < 1e-12);
+        // The contact point on the surface is the object radius from its centre.
+        let contact = cfg.contact_point(0, hand.thickness_m);
+        assert!(((c - contact).norm() - 0.04).abs() < 1e-12);
+    }
+
+    #[test]
+    fn one_phalanx_balances_the_cable_torque_eq_6() {
+        let (solver, hand) = one_phalanx(0.04);
+        let cfg = solver
+            .solve(Vec2::new(0.0, 0.09), None, Policy::MostClosed)
+            .unwrap();
+        // T_a R_1 = F_1 p_1: the contact force's moment about the joint is the cable's torque.
+        let ta = hand.actuation_torque_nm();
+        assert!((cfg.force[0] * cfg.p[0] - ta).abs() < 1e-12 * ta);
+        assert_eq!(cfg.residual, 0.0);
+    }
+
+    #[test]
+    fn a_free_phalanx_gap_is_its_distance_to_the_object_minus_r_plus_t() {
+        let hand = Hand {
+            half_palm_width_m: 0.03,
+            thickness_m: 0.0085,
+            cable_tension_n: 22.0,
+            phalanx_lengths_m: vec![0.08, 0.08],
+            pulley_radii_m: vec![0.01, 0.005],
+        };
+        let solver = FingerSolver::new(&hand, 0.065);
+        let c = Vec2::new(0.0, 0.12);
+        let cfg = solver.solve(c, None, Policy::MostClosed).unwrap();
+        for j in (0..2).filter(|&j| !cfg.set.contains(j)) {
+            let d = c - cfg.joints[j];
+            let expected = d.dot(&cfg.normal(j)) - (hand.thickness_m + 0.065);
+            assert!((cfg.gap[j] - expected).abs() < 1e-12);
+            assert!(cfg.gap[j] > 0.0);
+        }
+    }
 }

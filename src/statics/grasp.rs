@@ -5,9 +5,9 @@
 //! palm (Eqs. 16-17) the object is in equilibrium when the fingers press it into the palm.
 
 use super::finger::Policy;
-use super::roots::brent;
-use super::{HandState, StaticModel, Vec2};
-use crate::hand::Hand;
+use super::{HandState, StaticModel};
+use crate::math::{brent, Vec2};
+use crate::model::Hand;
 use nalgebra::Matrix2;
 
 /// A stable grasp equilibrium of one object.
@@ -28,7 +28,10 @@ pub struct Grasp {
 pub enum NoGrasp {
     /// Equilibria exist but none is stable (e.g. a pinch grasp by the distal phalanges only,
     /// which is a saddle of the work field).
-    OnlyUnstable { first_unstable_y_m: f64 },
+    OnlyUnstable {
+        /// Y of the lowest unstable equilibrium on the axis (m).
+        first_unstable_y_m: f64,
+    },
     /// No position on the symmetry axis between the palm and the fingers' reach has F_c = 0.
     NoEquilibrium,
     /// The fingers cannot reach an object of this size on the symmetry axis at all.
@@ -94,13 +97,15 @@ pub fn find_grasp(model: &StaticModel) -> GraspOutcome {
 
 /// [`find_grasp`] with the finger angles of a nearby state (e.g. the grasp of a slightly
 /// different radius) seeding the first finger solves; a cold search runs where they find nothing.
+/// Walks up the symmetry axis in steps: on the palm, the palm grasp (Eqs. 16-17); at every sign
+/// change of F_c,y from pushing up to pulling down, a free equilibrium (Eq. 13) and its
+/// stability (Eq. 17). The first stable one is the grasp.
 pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> GraspOutcome {
     let palm = model.palm_height_m();
     let top = model.reach_height_m();
     if top <= palm {
         return Err(NoGrasp::OutOfReach);
     }
-    let fscale = model.hand().force_scale_n();
     // 2 mm for the paper's hands; never more than 10 000 points.
     let step = (model.hand().finger_length_m() / 80.0).max((top - palm) / 1e4);
     let count = ((top - palm) / step).ceil() as usize;
@@ -111,54 +116,19 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         let cur = model
             .solve(Vec2::new(0.0, y), prev.as_ref(), Policy::MostClosed)
             .ok();
-        if let Some(s) = cur {
-            if i == 0 && s.force.y <= 0.0 {
-                // Eqs. 16-17: resting on the palm, pressed into it.
-                if let Some(kxx) = palm_stiffness_xx(model, &s) {
-                    if kxx < 0.0 {
-                        return Ok(Grasp {
-                            state: s,
-                            on_palm: true,
-                            palm_reaction_n: -s.force.y,
-                            stiffness: Matrix2::new(kxx, 0.0, 0.0, 0.0),
-                        });
-                    }
-                }
-                first_unstable.get_or_insert(y);
+        let found = match (cur, prev.filter(|_| i > 0)) {
+            (Some(s), _) if i == 0 && s.force.y <= 0.0 => Some(palm_grasp(model, &s).ok_or(y)),
+            (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y <= 0.0 => {
+                free_grasp(model, &p, &s, top)
             }
-            if let Some(p) = prev.filter(|_| i > 0) {
-                if p.force.y > 0.0 && s.force.y <= 0.0 {
-                    let fy = |yy: f64| {
-                        model
-                            .solve(Vec2::new(0.0, yy), Some(&p), Policy::MostClosed)
-                            .ok()
-                            .map(|st| st.force.y)
-                    };
-                    let root = brent(fy, p.position.y, y, p.force.y, s.force.y, 1e-13 * top);
-                    if let Some(yr) = root {
-                        if let Ok(eq) =
-                            model.solve(Vec2::new(0.0, yr), Some(&p), Policy::MostClosed)
-                        {
-                            // A sign change across a switch of contact set is a jump, not a root.
-                            if eq.force.norm() < 1e-8 * fscale {
-                                match stiffness(model, &eq) {
-                                    Some(k) if stable_2x2(&k) => {
-                                        return Ok(Grasp {
-                                            state: eq,
-                                            on_palm: false,
-                                            palm_reaction_n: 0.0,
-                                            stiffness: k,
-                                        })
-                                    }
-                                    _ => {
-                                        first_unstable.get_or_insert(yr);
-                                    }
-                                }
-                            }
-                        }
-                    }
-                }
+            _ => None,
+        };
+        match found {
+            Some(Ok(g)) => return Ok(g),
+            Some(Err(y_unstable)) => {
+                first_unstable.get_or_insert(y_unstable);
             }
+            None => {}
         }
         prev = cur;
     }
@@ -167,6 +137,53 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
             first_unstable_y_m: y,
         },
         None => NoGrasp::NoEquilibrium,
+    })
+}
+
+/// The object on the palm, pressed into it (Eq. 16): a grasp when it is stable along the palm,
+/// dF_c,x/dX < 0 (Eq. 17).
+fn palm_grasp(model: &StaticModel, s: &HandState) -> Option<Grasp> {
+    let kxx = palm_stiffness_xx(model, s).filter(|&k| k < 0.0)?;
+    Some(Grasp {
+        state: *s,
+        on_palm: true,
+        palm_reaction_n: -s.force.y,
+        stiffness: Matrix2::new(kxx, 0.0, 0.0, 0.0),
+    })
+}
+
+/// The free equilibrium F_c,y = 0 between `p` (pushing up) and `s` (pulling down) on the axis:
+/// `Some(Ok)` when it is stable, `Some(Err(y))` when it is an unstable equilibrium at y, `None`
+/// when the sign change is a jump across a switch of contact set and not a root.
+fn free_grasp(
+    model: &StaticModel,
+    p: &HandState,
+    s: &HandState,
+    top: f64,
+) -> Option<Result<Grasp, f64>> {
+    let fscale = model.hand().force_scale_n();
+    let solve = |yy: f64| model.solve(Vec2::new(0.0, yy), Some(p), Policy::MostClosed);
+    let fy = |yy: f64| solve(yy).ok().map(|st| st.force.y);
+    let yr = brent(
+        fy,
+        p.position.y,
+        s.position.y,
+        p.force.y,
+        s.force.y,
+        1e-13 * top,
+    )?;
+    let eq = solve(yr).ok()?;
+    if eq.force.norm() >= 1e-8 * fscale {
+        return None;
+    }
+    Some(match stiffness(model, &eq) {
+        Some(k) if stable_2x2(&k) => Ok(Grasp {
+            state: eq,
+            on_palm: false,
+            palm_reaction_n: 0.0,
+            stiffness: k,
+        }),
+        _ => Err(yr),
     })
 }
 
@@ -183,8 +200,9 @@ pub struct RadiusSearch {
     pub r_max_m: Option<f64>,
     /// Q_grasp = π (r_max − r_min) / (2L + 2B) (Eq. 1).
     pub q_grasp: f64,
-    /// What stopped the search below r_min and above r_max.
+    /// The first radius below r_min without a grasp, and why (m).
     pub below: Option<(f64, NoGrasp)>,
+    /// The first radius above r_max without a grasp, and why (m).
     pub above: Option<(f64, NoGrasp)>,
 }
 

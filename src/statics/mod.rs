@@ -1,33 +1,50 @@
 //! The paper's static grasp model (sections 4-5, Eqs. 1-26): finger equilibrium on a fixed object,
 //! the resultant force and work field, grasp equilibrium and stability, the ability to grasp, the
-//! force-displacement curves and the ability to hold.
+//! force-displacement curves and the ability to hold. One file per section of the paper:
+//!
+//! | file | paper | what |
+//! |---|---|---|
+//! | [`finger`] | Eqs. 3-10 | one finger's equilibrium on a fixed object, its contact forces |
+//! | this module | Eqs. 4, 11-12 | both fingers, the resultant F_c, the cable potential and work |
+//! | [`grasp`] | Eqs. 1, 13-17 | grasp equilibrium, stability, the radius search, Q_grasp |
+//! | [`hold`] | Eqs. 2, 18-19 | force-displacement curves, F_h, Q_hold, the weakest direction |
+//! | [`field`] | Eq. 12, Figs. 7, 9 | the work field, contact-type map and pinch saddle |
+//! | [`analysis`] | Table 3 | everything of one scenario at once |
+//!
+#![doc = include_str!("README.md")]
 
+pub mod analysis;
 pub mod field;
 pub mod finger;
 pub mod grasp;
 pub mod hold;
-pub mod roots;
 
-pub use finger::{ContactSet, FingerConfig, FingerSolver, NoFingerEquilibrium, Policy, Vec2};
+pub use analysis::{analyse, StaticAnalysis, StaticRequest};
+pub use finger::{FingerConfig, FingerSolver, NoFingerEquilibrium, Policy};
+pub use grasp::{find_grasp, radius_search, Grasp, GraspOutcome, NoGrasp, RadiusSearch};
+pub use hold::{
+    hold_curve, hold_summary, weakest_direction, weakest_grid_rad, CurveEnd, HoldCurve,
+    HoldOptions, HoldPoint, HoldSummary, PointKind, WeakestDirection,
+};
 
-use crate::hand::Hand;
-
-/// Left or right finger.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Side {
-    Left,
-    Right,
-}
+use crate::math::Vec2;
+use crate::model::{Contacts, Hand, Side};
 
 /// Why the hand has no equilibrium with the object at a position.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum NoEquilibrium {
     /// The object would overlap the palm: Y < r + t_p (Eq. 14).
-    BelowPalm { y_m: f64, palm_m: f64 },
+    BelowPalm {
+        /// The object centre's Y (m).
+        y_m: f64,
+        /// r + t_p (m).
+        palm_m: f64,
+    },
     /// One finger has no feasible configuration (Eqs. 7-10, 15).
     Finger {
+        /// The finger.
         side: Side,
+        /// Why.
         reason: NoFingerEquilibrium,
     },
 }
@@ -66,13 +83,10 @@ pub struct HandState {
 }
 
 impl HandState {
-    /// The touching phalanges, e.g. "L12/R12".
-    pub fn contacts_label(&self) -> String {
-        format!(
-            "L{}/R{}",
-            self.left.set.label(self.left.n),
-            self.right.set.label(self.right.n)
-        )
+    /// The touching phalanges of both fingers (the palm is not part of a hand state), shown as
+    /// e.g. "L12/R12".
+    pub fn contacts(&self) -> Contacts {
+        Contacts::new(self.right.n, self.left.set, self.right.set, false)
     }
 
     /// The finger on `side` (in its own right-finger frame).

@@ -1,114 +1,11 @@
-//! The static analysis of a scenario as one result (Table 3 and beyond), with its JSON form, the
-//! human table and the per-curve CSV files.
+//! The static analysis of a scenario for people and programs: the Table 3 table, the JSON object of
+//! `handrig static --json`, and one CSV file per curve.
 
-use crate::scenario::Scenario;
-use crate::statics::field::pinch_equilibrium;
-use crate::statics::grasp::{find_grasp, radius_search, GraspOutcome, RadiusSearch};
-use crate::statics::hold::{
-    hold_summary, weakest_direction, HoldCurve, HoldOptions, HoldSummary, WeakestDirection,
-};
-use crate::statics::StaticModel;
+use super::mm;
+use crate::statics::{HoldCurve, StaticAnalysis};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// What to compute besides the grasp.
-#[derive(Clone, Debug)]
-pub struct StaticRequest {
-    /// Pull directions (degrees); the scenario's when `None`.
-    pub directions_deg: Option<Vec<f64>>,
-    /// Search the weakest direction over (0°, 180°).
-    pub weakest: bool,
-}
-
-impl Default for StaticRequest {
-    fn default() -> Self {
-        StaticRequest {
-            directions_deg: None,
-            weakest: true,
-        }
-    }
-}
-
-/// Everything the static model says about a scenario.
-#[derive(Clone, Debug)]
-pub struct StaticAnalysis {
-    pub scenario: Scenario,
-    pub model: StaticModel,
-    pub grasp: GraspOutcome,
-    pub radii: RadiusSearch,
-    /// `None` when the object has no stable grasp.
-    pub hold: Option<HoldSummary>,
-    pub directions_deg: Vec<f64>,
-    pub weakest: Option<WeakestDirection>,
-}
-
-/// The hold options a scenario asks for.
-pub fn hold_options(s: &Scenario) -> HoldOptions {
-    HoldOptions {
-        sample_step_m: s.analysis.sample_step_m,
-        max_travel_m: s.pull.max_travel_m,
-        ..HoldOptions::default()
-    }
-}
-
-/// The weakest-direction grid of a scenario: (0°, 180°) exclusive in its step (1° by default).
-pub fn weakest_grid_rad(s: &Scenario) -> Vec<f64> {
-    let step = s.analysis.weakest_step_rad;
-    let n = (std::f64::consts::PI / step).ceil() as usize;
-    (1..n)
-        .map(|k| k as f64 * step)
-        .filter(|&w| w < std::f64::consts::PI)
-        .collect()
-}
-
-/// Run the static model on a scenario: grasp, radius search, hold curves, weakest direction.
-pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
-    let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
-    let grasp = find_grasp(&model);
-    let radii = radius_search(
-        &scenario.hand,
-        scenario.object_radius_m,
-        scenario.analysis.radius_step_m,
-    );
-    let directions_deg = req
-        .directions_deg
-        .clone()
-        .unwrap_or_else(|| scenario.pull.directions_deg.clone());
-    let opts = hold_options(scenario);
-    let (hold, weakest) = match &grasp {
-        Ok(g) => {
-            let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
-            let hold = hold_summary(&model, g, &rad, &opts);
-            let weakest = if req.weakest {
-                weakest_direction(
-                    &model,
-                    g,
-                    &weakest_grid_rad(scenario),
-                    1e-4_f64.to_radians(),
-                    &opts,
-                )
-            } else {
-                None
-            };
-            (Some(hold), weakest)
-        }
-        Err(_) => (None, None),
-    };
-    StaticAnalysis {
-        scenario: scenario.clone(),
-        model,
-        grasp,
-        radii,
-        hold,
-        directions_deg,
-        weakest,
-    }
-}
-
-fn mm(x: f64) -> f64 {
-    x * 1e3
-}
 
 /// Round away the last bits of binary noise (e.g. 12.000000000000004 mm) in reported grid values.
 fn tidy(x: f64) -> f64 {
@@ -123,20 +20,12 @@ fn curve_json(c: &HoldCurve) -> Value {
         "u_peak_mm": mm(c.u_peak_refined_m),
         "u_peak_sampled_mm": mm(c.u_peak_sampled_m),
         "u_end_mm": mm(c.u_end_m),
-        "end": c.end.as_str(),
+        "end": c.end,
         "end_position_mm": {
             "x_mm": mm(c.points.last().map_or(0.0, |p| p.state.position.x)),
             "y_mm": mm(c.points.last().map_or(0.0, |p| p.state.position.y)),
         },
-        "events": c.events.iter().map(|e| json!({
-            "u_mm": mm(e.u_m),
-            "force_n": e.force_n,
-            "x_mm": mm(e.position.x),
-            "y_mm": mm(e.position.y),
-            "before": e.before,
-            "after": e.after,
-            "changes": e.changes,
-        })).collect::<Vec<_>>(),
+        "events": c.events,
     })
 }
 
@@ -148,7 +37,7 @@ impl StaticAnalysis {
             Ok(g) => json!({
                 "x_mm": mm(g.state.position.x),
                 "y_mm": mm(g.state.position.y),
-                "contacts": g.state.contacts_label(),
+                "contacts": g.state.contacts(),
                 "on_palm": g.on_palm,
                 "palm_reaction_n": g.palm_reaction_n,
                 "stiffness_n_per_mm": [
@@ -169,11 +58,11 @@ impl StaticAnalysis {
         if let Err(e) = &self.grasp {
             grasp["no_grasp"] = json!(e.to_string());
         }
-        if let Ok(g) = &self.grasp {
+        if self.grasp.is_ok() {
             // The unstable pinch grasp: the saddle of the work field (Fig. 7).
-            grasp["pinch"] = match pinch_equilibrium(&self.model, g) {
+            grasp["pinch"] = match &self.pinch {
                 Some(p) => {
-                    json!({"x_mm": mm(p.position.x), "y_mm": mm(p.position.y), "contacts": p.contacts_label()})
+                    json!({"x_mm": mm(p.position.x), "y_mm": mm(p.position.y), "contacts": p.contacts()})
                 }
                 None => Value::Null,
             };
@@ -225,7 +114,7 @@ impl StaticAnalysis {
                     "stable grasp        X = {:.2} mm, Y = {:.2} mm, contacts {}{}",
                     mm(g.state.position.x),
                     mm(g.state.position.y),
-                    g.state.contacts_label(),
+                    g.state.contacts(),
                     if g.on_palm { " + palm" } else { "" }
                 );
             }
@@ -252,7 +141,7 @@ impl StaticAnalysis {
                     c.f_h_refined_n,
                     mm(c.u_peak_refined_m),
                     mm(c.u_end_m),
-                    c.end.as_str()
+                    c.end
                 );
                 for e in &c.events {
                     let _ = writeln!(
@@ -262,7 +151,7 @@ impl StaticAnalysis {
                         e.force_n,
                         e.before,
                         e.after,
-                        e.changes.join(", ")
+                        e.changes_text()
                     );
                 }
             }
@@ -289,9 +178,8 @@ impl StaticAnalysis {
         let n = self.scenario.hand.phalanges();
         for c in &h.curves {
             let path = dir.join(format!(
-                "{}-w{}.csv",
-                self.scenario.name,
-                format_angle(c.angle_rad.to_degrees())
+                "{}.csv",
+                self.scenario.curve_stem(c.angle_rad.to_degrees())
             ));
             let mut s = String::from("u_mm,v_mm,force_n,x_mm,y_mm,palm_n,kind,contacts");
             for side in ["l", "r"] {
@@ -304,10 +192,6 @@ impl StaticAnalysis {
             }
             s.push('\n');
             for p in &c.points {
-                let kind = serde_json::to_value(p.kind)
-                    .ok()
-                    .and_then(|v| v.as_str().map(str::to_string))
-                    .unwrap_or_default();
                 let _ = write!(
                     s,
                     "{:.9},{:.9},{:.9},{:.9},{:.9},{:.9},{},{}",
@@ -317,8 +201,8 @@ impl StaticAnalysis {
                     mm(p.state.position.x),
                     mm(p.state.position.y),
                     p.palm_reaction_n,
-                    kind,
-                    p.contacts_label()
+                    p.kind,
+                    p.contacts()
                 );
                 for f in [&p.state.left, &p.state.right] {
                     for j in 0..n {
@@ -334,14 +218,5 @@ impl StaticAnalysis {
             out.push(path);
         }
         Ok(out)
-    }
-}
-
-/// An angle for file names: "90", "30", "22.5".
-pub fn format_angle(deg: f64) -> String {
-    if (deg - deg.round()).abs() < 1e-9 {
-        format!("{:.0}", deg)
-    } else {
-        format!("{}", (deg * 1e6).round() / 1e6)
     }
 }

@@ -13,9 +13,15 @@
 //! and a metadata record `handrig` with the scenario text, the versions, the settings and
 //! whether the recording is complete.
 
-use super::{publish, temp_path, RecordError, HANDRIG_VERSION, RAPIER_VERSION};
-use crate::rig::{RigEvent, RigSample, SampleSink};
-use crate::statics::hold::HoldCurve;
+mod read;
+
+pub use read::{read_recording, Recording};
+
+use super::{publish, temp_path, Format, Outcome, Published, RecordError, Recorder};
+use super::{HANDRIG_VERSION, RAPIER_VERSION};
+use crate::model::ContactEvent;
+use crate::rig::{RigSample, SampleSink};
+use crate::statics::HoldCurve;
 use mcap::records::{MessageHeader, Metadata};
 use serde::Serialize;
 use serde_json::json;
@@ -24,12 +30,17 @@ use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
-/// Topics of a handrig recording.
+/// Topic of the load cell's samples.
 pub const LOAD_CELL: &str = "/rig/load_cell";
+/// Topic of the per-phalanx contacts.
 pub const CONTACTS: &str = "/rig/contacts";
+/// Topic of the joint angles.
 pub const JOINTS: &str = "/rig/joints";
+/// Topic of the carriage and object positions.
 pub const CARRIAGE: &str = "/rig/carriage";
+/// Topic of the contact changes.
 pub const EVENTS: &str = "/rig/events";
+/// Topic of the static model's curve.
 pub const STATIC_CURVE: &str = "/static/curve";
 
 #[derive(Serialize)]
@@ -78,13 +89,13 @@ struct CarriageMsg {
 }
 
 #[derive(Serialize)]
-struct EventMsg<'a> {
+struct EventMsg {
     t_s: f64,
     u_mm: f64,
     force_n: f64,
-    before: &'a str,
-    after: &'a str,
-    changes: &'a [String],
+    before: String,
+    after: String,
+    changes: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -94,7 +105,7 @@ struct StaticMsg {
     x_mm: f64,
     y_mm: f64,
     contacts: String,
-    kind: &'static str,
+    kind: String,
 }
 
 fn num() -> serde_json::Value {
@@ -243,53 +254,8 @@ impl McapRecorder {
             .map_err(std::io::Error::other)
     }
 
-    /// Record the static model's curve for the same direction; each point is logged at the
-    /// time the carriage reaches its u.
-    pub fn static_curve(&mut self, curve: &HoldCurve, speed_m_per_s: f64) -> std::io::Result<()> {
-        for p in &curve.points {
-            let kind = match p.kind {
-                crate::statics::hold::PointKind::Start => "start",
-                crate::statics::hold::PointKind::Sample => "sample",
-                crate::statics::hold::PointKind::Event => "event",
-                crate::statics::hold::PointKind::End => "end",
-            };
-            let msg = StaticMsg {
-                u_mm: p.u_m * 1e3,
-                force_n: p.force_n,
-                x_mm: p.state.position.x * 1e3,
-                y_mm: p.state.position.y * 1e3,
-                contacts: p.contacts_label(),
-                kind,
-            };
-            self.write(STATIC_CURVE, p.u_m / speed_m_per_s, &msg)?;
-        }
-        Ok(())
-    }
-
-    /// Record the rig's contact events.
-    pub fn events(&mut self, events: &[RigEvent]) -> std::io::Result<()> {
-        for e in events {
-            let msg = EventMsg {
-                t_s: e.t_s,
-                u_mm: e.u_m * 1e3,
-                force_n: e.force_n,
-                before: &e.before,
-                after: &e.after,
-                changes: &e.changes,
-            };
-            self.write(EVENTS, e.t_s, &msg)?;
-        }
-        Ok(())
-    }
-
-    /// Finish the file with its metadata (`complete` = "true" or "false" among them) and publish
-    /// it. Returns the final path.
-    pub fn finish(
-        mut self,
-        mut metadata: BTreeMap<String, String>,
-        complete: bool,
-    ) -> Result<PathBuf, RecordError> {
-        metadata.insert("complete".into(), complete.to_string());
+    /// Finish the file with its metadata and publish it. Returns the final path.
+    fn close(mut self, mut metadata: BTreeMap<String, String>) -> Result<PathBuf, RecordError> {
         metadata.insert("handrig_version".into(), HANDRIG_VERSION.into());
         metadata.insert("rapier_version".into(), RAPIER_VERSION.into());
         let tmp = self.tmp.clone();
@@ -315,6 +281,51 @@ impl McapRecorder {
         })?;
         drop(file);
         publish(&tmp, &self.target, self.force)
+    }
+}
+
+impl Recorder for McapRecorder {
+    /// Each point is logged at the time the carriage reaches its u.
+    fn static_curve(&mut self, curve: &HoldCurve, speed_m_per_s: f64) -> std::io::Result<()> {
+        for p in &curve.points {
+            let msg = StaticMsg {
+                u_mm: p.u_m * 1e3,
+                force_n: p.force_n,
+                x_mm: p.state.position.x * 1e3,
+                y_mm: p.state.position.y * 1e3,
+                contacts: p.contacts().to_string(),
+                kind: p.kind.to_string(),
+            };
+            self.write(STATIC_CURVE, p.u_m / speed_m_per_s, &msg)?;
+        }
+        Ok(())
+    }
+
+    fn events(&mut self, events: &[ContactEvent]) -> std::io::Result<()> {
+        for e in events {
+            let t_s = e.t_s.unwrap_or(0.0);
+            let msg = EventMsg {
+                t_s,
+                u_mm: e.u_m * 1e3,
+                force_n: e.force_n,
+                before: e.before.to_string(),
+                after: e.after.to_string(),
+                changes: e.changes().iter().map(|c| c.to_string()).collect(),
+            };
+            self.write(EVENTS, t_s, &msg)?;
+        }
+        Ok(())
+    }
+
+    /// The metadata record holds the outcome's metadata, `complete` and the versions.
+    fn finish(self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError> {
+        let mut metadata = outcome.metadata.clone();
+        metadata.insert("complete".into(), outcome.complete.to_string());
+        let path = self.close(metadata)?;
+        Ok(Some(Published {
+            format: Format::Mcap,
+            path,
+        }))
     }
 }
 
@@ -351,7 +362,7 @@ impl SampleSink for McapRecorder {
             &ContactsMsg {
                 t_s: s.t_s,
                 u_mm,
-                contacts: s.contacts_label(),
+                contacts: s.contacts().to_string(),
                 palm_force_n: s.palm_force_n,
                 phalanges,
             },
@@ -378,53 +389,4 @@ impl SampleSink for McapRecorder {
             },
         )
     }
-}
-
-/// A recording read back: messages per topic (as JSON values, in file order) and the metadata.
-#[derive(Debug, Default)]
-pub struct Recording {
-    pub topics: BTreeMap<String, Vec<(u64, serde_json::Value)>>,
-    pub schemas: BTreeMap<String, (String, String)>,
-    pub metadata: BTreeMap<String, String>,
-    pub has_summary: bool,
-}
-
-/// Read a handrig MCAP recording.
-pub fn read_recording(path: &Path) -> Result<Recording, RecordError> {
-    let bytes = std::fs::read(path).map_err(|source| RecordError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let mcap_err = |source| RecordError::Mcap {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut rec = Recording::default();
-    for m in mcap::MessageStream::new(&bytes).map_err(mcap_err)? {
-        let m = m.map_err(mcap_err)?;
-        let v: serde_json::Value =
-            serde_json::from_slice(&m.data).map_err(|e| RecordError::Format {
-                path: path.to_path_buf(),
-                what: format!("message on {} is not JSON: {e}", m.channel.topic),
-            })?;
-        if let Some(s) = &m.channel.schema {
-            rec.schemas
-                .entry(m.channel.topic.clone())
-                .or_insert((s.name.clone(), s.encoding.clone()));
-        }
-        rec.topics
-            .entry(m.channel.topic.clone())
-            .or_default()
-            .push((m.log_time, v));
-    }
-    if let Some(summary) = mcap::Summary::read(&bytes).map_err(mcap_err)? {
-        rec.has_summary = true;
-        for idx in &summary.metadata_indexes {
-            let md = mcap::read::metadata(&bytes, idx).map_err(mcap_err)?;
-            if md.name == "handrig" {
-                rec.metadata = md.metadata;
-            }
-        }
-    }
-    Ok(rec)
 }

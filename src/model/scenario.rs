@@ -19,8 +19,9 @@
 //! speed_mm_per_s = 1.76
 //! ```
 
-use crate::hand::{Hand, MAX_PHALANGES};
-use crate::rig::{ContactModel, RigSpec};
+use super::hand::{Hand, MAX_PHALANGES};
+use super::rig_spec::{ContactModel, RigSpec};
+use serde::de::IntoDeserializer;
 use serde::Deserialize;
 use std::fmt;
 use std::ops::Range;
@@ -28,7 +29,7 @@ use std::path::Path;
 use toml::Spanned;
 
 /// The built-in default scenario: the paper's two-phalanx hand (Table 2).
-pub const DEFAULT_SCENARIO: &str = include_str!("../scenarios/two_phalanx.toml");
+pub const DEFAULT_SCENARIO: &str = include_str!("../../scenarios/two_phalanx.toml");
 /// Name shown for the built-in scenario.
 pub const DEFAULT_SCENARIO_FILE: &str = "scenarios/two_phalanx.toml (built in)";
 
@@ -116,15 +117,19 @@ pub struct PullSpec {
 /// A validated scenario, in SI units.
 #[derive(Clone, Debug)]
 pub struct Scenario {
+    /// The scenario's name, in output file names.
     pub name: String,
     /// Where it came from (a path, or the built-in name).
     pub file: String,
     /// The file's text, verbatim (recorded with results).
     pub text: String,
+    /// The hand.
     pub hand: Hand,
     /// r_obj (m).
     pub object_radius_m: f64,
+    /// The pull test (section `[pull]`).
     pub pull: PullSpec,
+    /// The static analysis' grids (section `[analysis]`).
     pub analysis: AnalysisSpec,
     /// The virtual rig's settings (section `[rig]`, all optional).
     pub rig: RigSpec,
@@ -133,7 +138,9 @@ pub struct Scenario {
 /// One problem in a scenario file.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
+    /// 1-based line of the value (or of the table that lacks a key).
     pub line: usize,
+    /// 1-based column.
     pub column: usize,
     /// Dotted key, e.g. `hand.thickness_mm`.
     pub key: String,
@@ -147,10 +154,19 @@ pub struct Problem {
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     #[error("{file}: cannot read scenario: {error}")]
-    Io { file: String, error: std::io::Error },
-    #[error("{}", render_problems(file, problems))]
-    Invalid {
+    /// The file could not be read.
+    Io {
+        /// The file.
         file: String,
+        /// What the system said.
+        error: std::io::Error,
+    },
+    #[error("{}", render_problems(file, problems))]
+    /// The file is not a valid scenario.
+    Invalid {
+        /// The file.
+        file: String,
+        /// Every problem found, in file order of the checks.
         problems: Vec<Problem>,
     },
 }
@@ -312,77 +328,123 @@ impl Scenario {
             .expect("the built-in scenario is valid (tested)")
     }
 
-    /// Parse and validate scenario text; `file` names it in errors.
+    /// Parse and validate scenario text; `file` names it in errors. The stages: TOML syntax and
+    /// keys, then each section's rules, all problems collected, then the SI scenario.
     pub fn from_str_named(text: &str, file: &str) -> Result<Scenario, ScenarioError> {
         let invalid = |problems| ScenarioError::Invalid {
             file: file.to_string(),
             problems,
         };
-        let raw: RawScenario = match toml::from_str(text) {
-            Ok(r) => r,
-            Err(e) => {
-                let span = e.span().unwrap_or(0..0);
-                let (line, column) = line_col(text, span.start);
-                let msg = e.message().trim().to_string();
-                let key = match msg.split('`').nth(1) {
-                    Some(k) if msg.starts_with("missing field") => {
-                        // The span is the table that lacks the key: its header, or the document.
-                        let line = text[span.start.min(text.len())..]
-                            .lines()
-                            .next()
-                            .unwrap_or("");
-                        let t = line.trim();
-                        if t.starts_with('[') && !t.starts_with("[[") {
-                            format!("{}.{k}", t.trim_matches(|c| c == '[' || c == ']').trim())
-                        } else {
-                            k.to_string()
-                        }
-                    }
-                    _ => key_at(text, span.start),
-                };
-                let value = if msg.starts_with("missing field") {
-                    String::new()
-                } else {
-                    text.get(span)
-                        .unwrap_or("")
-                        .trim()
-                        .chars()
-                        .take(60)
-                        .collect()
-                };
-                return Err(invalid(vec![Problem {
-                    line,
-                    column,
-                    key,
-                    value,
-                    rule: msg,
-                }]));
-            }
-        };
+        let raw: RawScenario =
+            toml::from_str(text).map_err(|e| invalid(vec![syntax_problem(text, &e)]))?;
         let mut ck = Checker {
             src: text,
             problems: Vec::new(),
         };
-        let name = raw.name.get_ref().clone();
-        if name.is_empty()
-            || !name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.')
-        {
-            ck.push(
-                raw.name.span(),
+        let name = ck.name(&raw.name);
+        let hand = ck.hand(&raw.hand);
+        let object_radius_m = ck.object(&raw.object, &raw.hand, &hand);
+        let pull = ck.pull(&raw.pull, hand.finger_length_m());
+        let analysis = ck.analysis(&raw.analysis);
+        let rig = ck.rig(&raw.rig);
+        if !ck.problems.is_empty() {
+            return Err(invalid(ck.problems));
+        }
+        Ok(Scenario {
+            name,
+            file: file.to_string(),
+            text: text.to_string(),
+            hand,
+            object_radius_m,
+            pull,
+            analysis,
+            rig,
+        })
+    }
+
+    /// The file stem of this scenario's results in direction `angle_deg`: `<name>-w<deg>`, the
+    /// angle written as "90", "30" or "22.5".
+    pub fn curve_stem(&self, angle_deg: f64) -> String {
+        format!("{}-w{}", self.name, format_angle(angle_deg))
+    }
+}
+
+/// An angle for file names: "90", "30", "22.5".
+pub fn format_angle(deg: f64) -> String {
+    if (deg - deg.round()).abs() < 1e-9 {
+        format!("{:.0}", deg)
+    } else {
+        format!("{}", (deg * 1e6).round() / 1e6)
+    }
+}
+
+/// The one problem of text that is not TOML or does not have the scenario's keys and types.
+fn syntax_problem(text: &str, e: &toml::de::Error) -> Problem {
+    let span = e.span().unwrap_or(0..0);
+    let (line, column) = line_col(text, span.start);
+    let msg = e.message().trim().to_string();
+    let missing = msg.starts_with("missing field");
+    let key = match msg.split('`').nth(1) {
+        Some(k) if missing => {
+            // The span is the table that lacks the key: its header, or the document.
+            let line = text[span.start.min(text.len())..]
+                .lines()
+                .next()
+                .unwrap_or("");
+            let t = line.trim();
+            if t.starts_with('[') && !t.starts_with("[[") {
+                format!("{}.{k}", t.trim_matches(|c| c == '[' || c == ']').trim())
+            } else {
+                k.to_string()
+            }
+        }
+        _ => key_at(text, span.start),
+    };
+    let value = if missing {
+        String::new()
+    } else {
+        text.get(span)
+            .unwrap_or("")
+            .trim()
+            .chars()
+            .take(60)
+            .collect()
+    };
+    Problem {
+        line,
+        column,
+        key,
+        value,
+        rule: msg,
+    }
+}
+
+const MM: f64 = 1e-3;
+
+impl Checker<'_> {
+    /// `name`: a file-name-safe word.
+    fn name(&mut self, raw: &Spanned<String>) -> String {
+        let name = raw.get_ref().clone();
+        let safe = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.';
+        if name.is_empty() || !name.chars().all(safe) {
+            self.push(
+                raw.span(),
                 "name",
                 "must be a non-empty file-name-safe word (letters, digits, _ - .)",
             );
         }
-        let h = &raw.hand;
-        let b = ck.positive(&h.half_palm_width_mm, "hand.half_palm_width_mm");
-        let t = ck.positive(&h.thickness_mm, "hand.thickness_mm");
-        let fa = ck.positive(&h.cable_tension_n, "hand.cable_tension_n");
-        let lengths = ck.positive_list(&h.phalanx_lengths_mm, "hand.phalanx_lengths_mm");
-        let radii = ck.positive_list(&h.pulley_radii_mm, "hand.pulley_radii_mm");
+        name
+    }
+
+    /// `[hand]`: positive lengths, one radius per phalanx, at most 16 phalanges.
+    fn hand(&mut self, h: &RawHand) -> Hand {
+        let b = self.positive(&h.half_palm_width_mm, "hand.half_palm_width_mm");
+        let t = self.positive(&h.thickness_mm, "hand.thickness_mm");
+        let fa = self.positive(&h.cable_tension_n, "hand.cable_tension_n");
+        let lengths = self.positive_list(&h.phalanx_lengths_mm, "hand.phalanx_lengths_mm");
+        let radii = self.positive_list(&h.pulley_radii_mm, "hand.pulley_radii_mm");
         if lengths.len() > MAX_PHALANGES {
-            ck.push(
+            self.push(
                 h.phalanx_lengths_mm.span(),
                 "hand.phalanx_lengths_mm",
                 format!(
@@ -392,7 +454,7 @@ impl Scenario {
             );
         }
         if radii.len() != lengths.len() {
-            ck.push(
+            self.push(
                 h.pulley_radii_mm.span(),
                 "hand.pulley_radii_mm",
                 format!(
@@ -402,38 +464,49 @@ impl Scenario {
                 ),
             );
         }
-        let r = ck.positive(&raw.object.radius_mm, "object.radius_mm");
-        let finger: f64 = lengths.iter().sum();
-        let span = 2.0 * finger + 2.0 * b;
-        if r.is_finite()
-            && finger.is_finite()
-            && b.is_finite()
-            && r > 0.0
-            && finger > 0.0
-            && std::f64::consts::PI * r > span
-        {
-            ck.push(
-                    raw.object.radius_mm.span(),
-                    "object.radius_mm",
-                    format!(
-                        "the object is larger than the hand can span: half its circumference, π r = {:.1} mm, exceeds the span 2L + 2B = {:.1} mm (Eq. 1)",
-                        std::f64::consts::PI * r,
-                        span
-                    ),
-                );
+        Hand {
+            half_palm_width_m: b * MM,
+            thickness_m: t * MM,
+            cable_tension_n: fa,
+            phalanx_lengths_m: lengths.iter().map(|l| l * MM).collect(),
+            pulley_radii_m: radii.iter().map(|r| r * MM).collect(),
         }
-        if b.is_finite() && finger.is_finite() && b > 0.0 && finger > 0.0 && b >= finger {
-            ck.push(
-                h.half_palm_width_mm.span(),
+    }
+
+    /// `[object]`: a positive radius the hand can span (Eq. 1), and fingers that reach it.
+    fn object(&mut self, o: &RawObject, raw_hand: &RawHand, hand: &Hand) -> f64 {
+        let r = self.positive(&o.radius_mm, "object.radius_mm");
+        let b = hand.half_palm_width_m / MM;
+        let finger = hand.finger_length_m() / MM;
+        let usable = |x: f64| x.is_finite() && x > 0.0;
+        let span = 2.0 * finger + 2.0 * b;
+        if usable(r) && usable(finger) && b.is_finite() && std::f64::consts::PI * r > span {
+            self.push(
+                o.radius_mm.span(),
+                "object.radius_mm",
+                format!(
+                    "the object is larger than the hand can span: half its circumference, π r = {:.1} mm, exceeds the span 2L + 2B = {:.1} mm (Eq. 1)",
+                    std::f64::consts::PI * r,
+                    span
+                ),
+            );
+        }
+        if usable(b) && usable(finger) && b >= finger {
+            self.push(
+                raw_hand.half_palm_width_mm.span(),
                 "hand.half_palm_width_mm",
                 format!(
                     "the fingers cannot reach the object at all: B = {b} mm is not less than the finger length L = {finger} mm, so straight fingers do not reach an object between them"
                 ),
             );
         }
-        let p = &raw.pull;
+        r * MM
+    }
+
+    /// `[pull]`: directions strictly inside (0°, 180°), a positive speed and travel (default 2L).
+    fn pull(&mut self, p: &RawPull, finger_length_m: f64) -> PullSpec {
         if p.directions_deg.get_ref().is_empty() {
-            ck.push(
+            self.push(
                 p.directions_deg.span(),
                 "pull.directions_deg",
                 "must list at least one direction",
@@ -444,9 +517,9 @@ impl Scenario {
             let w = *d.get_ref();
             let key = format!("pull.directions_deg[{i}]");
             if !w.is_finite() {
-                ck.push(d.span(), &key, "must be a finite number");
+                self.push(d.span(), &key, "must be a finite number");
             } else if w <= 0.0 || w >= 180.0 {
-                ck.push(
+                self.push(
                     d.span(),
                     &key,
                     "must lie strictly between 0 and 180 degrees (measured from the palm surface)",
@@ -454,116 +527,126 @@ impl Scenario {
             }
             dirs.push(w);
         }
-        let speed = ck.positive(&p.speed_mm_per_s, "pull.speed_mm_per_s");
-        let max_travel = match &p.max_travel_mm {
-            Some(v) => ck.positive(v, "pull.max_travel_mm"),
-            None => 2.0 * finger,
+        let speed = self.positive(&p.speed_mm_per_s, "pull.speed_mm_per_s");
+        let max_travel_m = match &p.max_travel_mm {
+            Some(v) => self.positive(v, "pull.max_travel_mm") * MM,
+            None => 2.0 * finger_length_m,
         };
-        let a = &raw.analysis;
-        let opt = |ck: &mut Checker, v: &Option<Spanned<f64>>, key: &str, default: f64| match v {
-            Some(v) => ck.positive(v, key),
-            None => default,
+        PullSpec {
+            directions_deg: dirs,
+            speed_m_per_s: speed * MM,
+            max_travel_m,
+        }
+    }
+
+    /// `[analysis]`: positive grid steps (1 mm, 1 mm, 1° by default), the angle step below 90°.
+    fn analysis(&mut self, a: &RawAnalysis) -> AnalysisSpec {
+        let mut opt = |v: &Option<Spanned<f64>>, key: &str| match v {
+            Some(v) => self.positive(v, key),
+            None => 1.0,
         };
-        let radius_step = opt(&mut ck, &a.radius_step_mm, "analysis.radius_step_mm", 1.0);
-        let sample_step = opt(&mut ck, &a.sample_step_mm, "analysis.sample_step_mm", 1.0);
-        let weakest_step = opt(
-            &mut ck,
-            &a.weakest_step_deg,
-            "analysis.weakest_step_deg",
-            1.0,
-        );
+        let radius_step = opt(&a.radius_step_mm, "analysis.radius_step_mm");
+        let sample_step = opt(&a.sample_step_mm, "analysis.sample_step_mm");
+        let weakest_step = opt(&a.weakest_step_deg, "analysis.weakest_step_deg");
         if let Some(v) = &a.weakest_step_deg {
             if *v.get_ref() >= 90.0 {
-                ck.push(
+                self.push(
                     v.span(),
                     "analysis.weakest_step_deg",
                     "must be below 90 degrees",
                 );
             }
         }
-        let rig = check_rig(&mut ck, &raw.rig);
-        if !ck.problems.is_empty() {
-            return Err(invalid(ck.problems));
+        AnalysisSpec {
+            radius_step_m: radius_step * MM,
+            sample_step_m: sample_step * MM,
+            weakest_step_rad: weakest_step.to_radians(),
         }
-        let mm = 1e-3;
-        Ok(Scenario {
-            name,
-            file: file.to_string(),
-            text: text.to_string(),
-            hand: Hand {
-                half_palm_width_m: b * mm,
-                thickness_m: t * mm,
-                cable_tension_n: fa,
-                phalanx_lengths_m: lengths.iter().map(|l| l * mm).collect(),
-                pulley_radii_m: radii.iter().map(|r| r * mm).collect(),
-            },
-            object_radius_m: r * mm,
-            pull: PullSpec {
-                directions_deg: dirs,
-                speed_m_per_s: speed * mm,
-                max_travel_m: max_travel * mm,
-            },
-            analysis: AnalysisSpec {
-                radius_step_m: radius_step * mm,
-                sample_step_m: sample_step * mm,
-                weakest_step_rad: weakest_step.to_radians(),
-            },
-            rig,
-        })
     }
-}
 
-fn check_rig(ck: &mut Checker, r: &RawRig) -> RigSpec {
-    let mut spec = RigSpec::default();
-    if let Some(m) = &r.contact_model {
-        match m.get_ref().as_str() {
-            "rolling_discs" => spec.contact_model = ContactModel::RollingDiscs,
-            "frictionless" => spec.contact_model = ContactModel::Frictionless,
-            _ => ck.push(
-                m.span(),
-                "rig.contact_model",
-                "must be \"rolling_discs\" or \"frictionless\"",
-            ),
-        }
-    }
-    if let Some(v) = &r.time_step_ms {
-        let dt = ck.positive(v, "rig.time_step_ms");
-        if dt.is_finite() && dt > 20.0 {
-            ck.push(
-                v.span(),
-                "rig.time_step_ms",
-                "must be at most 20 ms: the stiff contacts need a small step",
-            );
-        }
-        spec.time_step_s = Some(dt * 1e-3);
-    }
-    let count =
-        |ck: &mut Checker, v: &Option<Spanned<i64>>, key: &str, max: i64| -> Option<usize> {
-            let v = v.as_ref()?;
-            let x = *v.get_ref();
-            if x < 1 || x > max {
-                ck.push(v.span(), key, format!("must be an integer from 1 to {max}"));
-                None
-            } else {
-                Some(x as usize)
+    /// `[rig]`: a known contact model, a step of at most 20 ms, 1-64 substeps and iterations, a
+    /// DAQ period not shorter than the step, positive physical settings.
+    fn rig(&mut self, r: &RawRig) -> RigSpec {
+        let mut spec = RigSpec::default();
+        if let Some(m) = &r.contact_model {
+            let parsed: Result<ContactModel, serde::de::value::Error> =
+                ContactModel::deserialize(m.get_ref().as_str().into_deserializer());
+            match parsed {
+                Ok(model) => spec.contact_model = model,
+                Err(e) => self.push(
+                    m.span(),
+                    "rig.contact_model",
+                    format!("must be one of the contact models: {e}"),
+                ),
             }
-        };
-    if let Some(n) = count(ck, &r.substeps, "rig.substeps", 64) {
-        spec.substeps = n;
+        }
+        if let Some(v) = &r.time_step_ms {
+            let dt = self.positive(v, "rig.time_step_ms");
+            if dt.is_finite() && dt > 20.0 {
+                self.push(
+                    v.span(),
+                    "rig.time_step_ms",
+                    "must be at most 20 ms: the stiff contacts need a small step",
+                );
+            }
+            spec.time_step_s = Some(dt * 1e-3);
+        }
+        if let Some(n) = self.count(&r.substeps, "rig.substeps", 64) {
+            spec.substeps = n;
+        }
+        spec.pgs_iterations = self.count(&r.pgs_iterations, "rig.pgs_iterations", 64);
+        if let Some(v) = &r.sample_rate_hz {
+            spec.sample_rate_hz = self.positive(v, "rig.sample_rate_hz");
+        }
+        self.daq_period(r, &spec);
+        if let Some(v) = &r.contact_frequency_hz {
+            spec.contact_frequency_hz = self.positive(v, "rig.contact_frequency_hz");
+        }
+        if let Some(v) = &r.phalanx_damping_per_s {
+            let c = *v.get_ref();
+            if !c.is_finite() || c < 0.0 {
+                self.push(
+                    v.span(),
+                    "rig.phalanx_damping_per_s",
+                    "must be a finite number >= 0",
+                );
+            }
+            spec.phalanx_damping_per_s = c;
+        }
+        if let Some(v) = &r.density_kg_per_m3 {
+            spec.density_kg_per_m3 = self.positive(v, "rig.density_kg_per_m3");
+        }
+        if let Some(v) = &r.depth_mm {
+            spec.depth_m = self.positive(v, "rig.depth_mm") * 1e-3;
+        }
+        spec
     }
-    spec.pgs_iterations = count(ck, &r.pgs_iterations, "rig.pgs_iterations", 64);
-    if let Some(v) = &r.sample_rate_hz {
-        spec.sample_rate_hz = ck.positive(v, "rig.sample_rate_hz");
+
+    /// An optional integer from 1 to `max`.
+    fn count(&mut self, v: &Option<Spanned<i64>>, key: &str, max: i64) -> Option<usize> {
+        let v = v.as_ref()?;
+        let x = *v.get_ref();
+        if x < 1 || x > max {
+            self.push(v.span(), key, format!("must be an integer from 1 to {max}"));
+            None
+        } else {
+            Some(x as usize)
+        }
     }
-    let hz = spec.sample_rate_hz;
-    if hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step() * (1.0 - 1e-9) {
-        // Name the key the user wrote (the rate, else the step).
+
+    /// The DAQ sample period must not be shorter than the time step; the problem names the key
+    /// the user wrote (the rate, else the step).
+    fn daq_period(&mut self, r: &RawRig, spec: &RigSpec) {
+        let hz = spec.sample_rate_hz;
+        if !(hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step() * (1.0 - 1e-9)) {
+            return;
+        }
         let (span, key) = match (&r.sample_rate_hz, &r.time_step_ms) {
             (Some(v), _) => (v.span(), "rig.sample_rate_hz"),
             (None, Some(v)) => (v.span(), "rig.time_step_ms"),
             (None, None) => (0..0, "rig.sample_rate_hz"),
         };
-        ck.push(
+        self.push(
             span,
             key,
             format!(
@@ -573,25 +656,4 @@ fn check_rig(ck: &mut Checker, r: &RawRig) -> RigSpec {
             ),
         );
     }
-    if let Some(v) = &r.contact_frequency_hz {
-        spec.contact_frequency_hz = ck.positive(v, "rig.contact_frequency_hz");
-    }
-    if let Some(v) = &r.phalanx_damping_per_s {
-        let c = *v.get_ref();
-        if !c.is_finite() || c < 0.0 {
-            ck.push(
-                v.span(),
-                "rig.phalanx_damping_per_s",
-                "must be a finite number >= 0",
-            );
-        }
-        spec.phalanx_damping_per_s = c;
-    }
-    if let Some(v) = &r.density_kg_per_m3 {
-        spec.density_kg_per_m3 = ck.positive(v, "rig.density_kg_per_m3");
-    }
-    if let Some(v) = &r.depth_mm {
-        spec.depth_m = ck.positive(v, "rig.depth_mm") * 1e-3;
-    }
-    spec
 }

@@ -1,4 +1,11 @@
-//! Small scalar root finders used by the static model (no allocation, deterministic).
+//! Shared maths of every stage: the 2D vector type, scalar root finders (no allocation,
+//! deterministic), linear interpolation of sampled curves and peak finding. Depends on nothing
+//! else in the crate.
+
+use nalgebra::Vector2;
+
+/// A 2D vector in metres or newtons.
+pub type Vec2 = Vector2<f64>;
 
 /// Brent's method on a bracket [a, b] with f(a), f(b) of opposite sign (or zero).
 /// `f` may fail (return `None`), which aborts the search. Returns x with |bracket| < `xtol`.
@@ -117,6 +124,48 @@ pub fn interpolate<T>(points: &[T], x: f64, xy: impl Fn(&T) -> (f64, f64)) -> Op
     Some(ya + (x - xa) / (xb - xa) * (yb - ya))
 }
 
+/// The first largest `y` of `(x, y)` points and where it is: `None` for no points. Ties keep the
+/// earliest point, so a flat top reports where it starts.
+pub fn peak(points: impl IntoIterator<Item = (f64, f64)>) -> Option<(f64, f64)> {
+    let mut best: Option<(f64, f64)> = None;
+    for (x, y) in points {
+        if best.is_none_or(|(_, b)| y > b) {
+            best = Some((x, y));
+        }
+    }
+    best
+}
+
+/// Solve the m×m system `a x = b` in place (Gaussian elimination, partial pivoting), for `m` no
+/// larger than the arrays; `b` receives x. False when singular or not finite.
+pub fn solve_linear<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M], m: usize) -> bool {
+    for col in 0..m {
+        let piv = (col..m)
+            .max_by(|&i, &k| a[i][col].abs().total_cmp(&a[k][col].abs()))
+            .unwrap_or(col);
+        if a[piv][col].abs() < 1e-300 || !a[piv][col].is_finite() {
+            return false;
+        }
+        a.swap(col, piv);
+        b.swap(col, piv);
+        for row in (col + 1)..m {
+            let f = a[row][col] / a[col][col];
+            for k in col..m {
+                a[row][k] -= f * a[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    for row in (0..m).rev() {
+        let mut acc = b[row];
+        for k in (row + 1)..m {
+            acc -= a[row][k] * b[k];
+        }
+        b[row] = acc / a[row][row];
+    }
+    b[..m].iter().all(|v| v.is_finite())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,5 +181,33 @@ mod tests {
     fn golden_finds_parabola_peak() {
         let (x, fx) = golden_max(|x| Some(1.0 - (x - 0.3) * (x - 0.3)), 0.0, 1.0, 1e-9).unwrap();
         assert!((x - 0.3).abs() < 1e-6 && (fx - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn interpolation_is_linear_between_points_and_none_outside() {
+        let pts = [(0.0, 0.0), (1.0, 2.0), (3.0, 0.0)];
+        assert_eq!(interpolate(&pts, 0.5, |p| *p), Some(1.0));
+        assert_eq!(interpolate(&pts, 2.0, |p| *p), Some(1.0));
+        assert_eq!(interpolate(&pts, 3.5, |p| *p), None);
+    }
+
+    #[test]
+    fn peak_keeps_the_first_of_equal_maxima() {
+        assert_eq!(peak([(0.0, 1.0), (1.0, 3.0), (2.0, 3.0)]), Some((1.0, 3.0)));
+        assert_eq!(peak(std::iter::empty()), None);
+    }
+
+    #[test]
+    fn linear_solve_matches_a_known_solution() {
+        let mut a = [[2.0, 1.0, 0.0], [1.0, 3.0, 1.0], [0.0, 1.0, 4.0]];
+        let x = [1.0, -2.0, 0.5];
+        let mut b = [0.0; 3];
+        for i in 0..3 {
+            b[i] = (0..3).map(|k| a[i][k] * x[k]).sum();
+        }
+        assert!(solve_linear(&mut a, &mut b, 3));
+        for i in 0..3 {
+            assert!((b[i] - x[i]).abs() < 1e-12);
+        }
     }
 }

@@ -1,0 +1,113 @@
+//! The verbs of the command line, one file each; this file holds what they share.
+
+mod bars;
+mod check;
+mod compare;
+mod figures;
+mod pull;
+mod statics;
+
+use anyhow::{bail, Result};
+use clap::{Args, FromArgMatches, Parser, Subcommand};
+use handrig::progress::silent;
+use handrig::{Scenario, Tolerances};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "handrig",
+    version,
+    about = "Virtual test rig for underactuated robotic hands (Kragten & Herder 2010). Without a command: the pull test of the built-in two-phalanx hand."
+)]
+pub struct Cli {
+    /// No progress bars.
+    #[arg(long, global = true)]
+    quiet: bool,
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The virtual pull test: rig vs static model per direction, recorded to MCAP and Rerun.
+    Pull(pull::PullArgs),
+    /// The static model: grasp, ability to grasp and hold (a table like the paper's Table 3).
+    Static(statics::StaticArgs),
+    /// The paper's figures (Figs. 5-9 and F_h against W) as PNG and SVG.
+    Figures(figures::FiguresArgs),
+    /// Validate scenario files and report every problem found in each.
+    Check(check::CheckArgs),
+    /// Compare two force-displacement curves shape by shape (A is the reference). Each is a CSV
+    /// file (u_mm, force_n[, contacts]), a recording X.mcap (its load cell) or X.mcap#static (the
+    /// static curve stored in it). Exits 1 when they differ beyond the tolerances.
+    Compare(compare::CompareArgs),
+}
+
+/// Run the parsed command line; without a command, the pull test's defaults.
+pub fn run(cli: Cli) -> Result<ExitCode> {
+    let progress = if cli.quiet {
+        silent()
+    } else {
+        bars::Bars::shared()
+    };
+    match cli.command.unwrap_or_else(|| Command::Pull(defaults())) {
+        Command::Pull(a) => pull::run(&a, progress),
+        Command::Static(a) => statics::run(&a, progress),
+        Command::Figures(a) => figures::run(&a, progress),
+        Command::Check(a) => check::run(&a),
+        Command::Compare(a) => compare::run(&a),
+    }
+}
+
+/// A verb's arguments as if none were given: its defaults.
+fn defaults<T: Args + FromArgMatches>() -> T {
+    let cmd = T::augment_args(clap::Command::new("handrig"));
+    T::from_arg_matches(&cmd.get_matches_from(["handrig"])).expect("every argument has a default")
+}
+
+/// The scenario file, or the built-in two-phalanx hand.
+fn load(path: &Option<PathBuf>) -> Result<Scenario> {
+    Ok(match path {
+        Some(p) => Scenario::from_file(p)?,
+        None => Scenario::builtin_default(),
+    })
+}
+
+/// Directions must lie strictly between 0° and 180°.
+fn check_directions(d: &[f64], flag: &str) -> Result<()> {
+    for &w in d {
+        if !(w.is_finite() && w > 0.0 && w < 180.0) {
+            bail!("{flag}: {w} is not strictly between 0 and 180 degrees");
+        }
+    }
+    Ok(())
+}
+
+/// The curve comparison's tolerances, in the paper's units.
+#[derive(Args, Clone, Copy)]
+pub struct TolArgs {
+    /// Peak force tolerance, relative.
+    #[arg(long, default_value_t = 0.005)]
+    peak_rel: f64,
+    /// Peak and kink position tolerance (mm).
+    #[arg(long, default_value_t = 0.5)]
+    kink_mm: f64,
+    /// Zero-crossing tolerance (mm).
+    #[arg(long, default_value_t = 2.0)]
+    zero_mm: f64,
+    /// RMS difference tolerance, relative to the reference peak.
+    #[arg(long, default_value_t = 0.01)]
+    rms_rel: f64,
+}
+
+impl From<&TolArgs> for Tolerances {
+    fn from(t: &TolArgs) -> Self {
+        Tolerances {
+            peak_rel: t.peak_rel,
+            kink_m: t.kink_mm * 1e-3,
+            zero_m: t.zero_mm * 1e-3,
+            rms_rel: t.rms_rel,
+        }
+    }
+}

@@ -1,0 +1,101 @@
+//! `handrig pull`: the virtual pull test, rig against static model per direction.
+
+use super::{check_directions, load, TolArgs};
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use handrig::progress::SharedProgress;
+use handrig::{run_pull_test, ContactModel, PullError, PullRequest, RerunOutput, RigError};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+
+#[derive(Args)]
+pub struct PullArgs {
+    /// Scenario file (TOML); the built-in two-phalanx hand when omitted.
+    scenario: Option<PathBuf>,
+    /// Pull direction in degrees from the palm (repeatable; default: the scenario's).
+    #[arg(long = "direction")]
+    directions: Vec<f64>,
+    /// Folder for the recordings.
+    #[arg(long, default_value = "recordings")]
+    out: PathBuf,
+    /// Record nothing.
+    #[arg(long)]
+    no_record: bool,
+    /// Write no Rerun recording (.rrd), only MCAP.
+    #[arg(long)]
+    no_rerun: bool,
+    /// Stream the pull live to a Rerun viewer (`rerun` on PATH).
+    #[arg(long)]
+    spawn: bool,
+    /// Overwrite existing recordings instead of taking the next free name.
+    #[arg(long)]
+    force: bool,
+    /// Override the scenario's contact model.
+    #[arg(long, value_enum)]
+    contact_model: Option<ContactModel>,
+    /// Print one JSON object instead of the table.
+    #[arg(long)]
+    json: bool,
+    #[command(flatten)]
+    tol: TolArgs,
+}
+
+impl From<&PullArgs> for PullRequest {
+    /// Everything but the stop flag and the progress display, which the caller provides.
+    fn from(a: &PullArgs) -> Self {
+        let rerun = match (cfg!(feature = "rerun"), a.spawn, a.no_rerun) {
+            (true, true, _) => RerunOutput::FileAndViewer,
+            (true, false, false) => RerunOutput::File,
+            _ => RerunOutput::None,
+        };
+        PullRequest {
+            directions_deg: (!a.directions.is_empty()).then(|| a.directions.clone()),
+            contact_model: a.contact_model,
+            out_dir: (!a.no_record).then(|| a.out.clone()),
+            force: a.force,
+            tolerances: (&a.tol).into(),
+            rerun,
+            ..PullRequest::default()
+        }
+    }
+}
+
+pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
+    let scn = load(&a.scenario)?;
+    check_directions(&a.directions, "--direction")?;
+    if a.spawn && !cfg!(feature = "rerun") {
+        bail!("--spawn: this handrig was built without the `rerun` feature");
+    }
+    // Ctrl-C / SIGTERM: the running pull stops, its recording is finished and marked incomplete.
+    let stop = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, Arc::clone(&stop))
+            .context("installing the signal handler")?;
+    }
+    let req = PullRequest {
+        stop: Some(stop),
+        progress,
+        ..PullRequest::from(a)
+    };
+    let report = match run_pull_test(&scn, &req) {
+        Ok(r) => r,
+        Err(
+            e @ PullError::Rig {
+                error: RigError::Interrupted { .. },
+                ..
+            },
+        ) => {
+            eprintln!("error: {e}");
+            return Ok(ExitCode::from(130));
+        }
+        Err(e) => return Err(e.into()),
+    };
+    if a.json {
+        println!("{}", serde_json::to_string(&report.to_json())?);
+    } else {
+        print!("{}", report.to_table());
+    }
+    Ok(ExitCode::SUCCESS)
+}

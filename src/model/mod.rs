@@ -1,0 +1,30 @@
+//! The immutable description of what is tested, in SI units: the hand ([`Hand`]), the scenario
+//! file and its validation ([`Scenario`]), the rig's settings ([`RigSpec`]) and the contact
+//! vocabulary every stage shares ([`Contacts`], [`ContactChange`], [`ContactEvent`]).
+
+pub mod contacts;
+pub mod hand;
+pub mod rig_spec;
+pub mod scenario;
+
+pub use contacts::{
+    BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side,
+};
+pub use hand::{Hand, MAX_PHALANGES};
+pub use rig_spec::{ContactModel, RigSpec};
+pub use scenario::{
+    format_angle, AnalysisSpec, Problem, PullSpec, Scenario, ScenarioError, DEFAULT_SCENARIO,
+    DEFAULT_SCENARIO_FILE,
+};
+
+/// Write the name serde gives a unit enum variant (its name in scenario files, JSON and
+/// recordings), so that `Display` and the file formats cannot disagree.
+pub fn write_serde_name<T: serde::Serialize>(
+    value: &T,
+    f: &mut std::fmt::Formatter<'_>,
+) -> std::fmt::Result {
+    match serde_json::to_value(value) {
+        Ok(serde_json::Value::String(name)) => f.pad(&name),
+        _ => Err(std::fmt::Error),
+    }
+}

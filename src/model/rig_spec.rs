@@ -1,0 +1,174 @@
+//! The virtual rig's settings (scenario section `[rig]`), SI units: what the rig builds and how
+//! it runs. Every number the rig uses is a field here or a named constant in `rig`, with its
+//! reason.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// How the object touches the phalanges.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum ContactModel {
+    /// Coaxial discs, one per phalanx, free to rotate on a common axle, each colliding only with
+    /// its own phalanx, with friction so that they roll: kinematically and kinetically equivalent
+    /// to frictionless sliding (section 5.2). The paper's rig.
+    RollingDiscs,
+    /// One disc, zero friction on both colliders (combine rule Min).
+    Frictionless,
+}
+
+impl fmt::Display for ContactModel {
+    /// The scenario file's and the command line's name (`rolling_discs`), from serde.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        super::write_serde_name(self, f)
+    }
+}
+
+impl ContactModel {
+    /// The time step this contact model needs by default (s): with the frictionless disc the
+    /// slowly closing contact gains of the three-phalanx hand land within 0.38 mm of the static
+    /// model at 3.5 ms (0.49 mm at 4 ms, 0.73 mm at 5 ms); the rolling discs reach 0.31 mm at
+    /// 5 ms (measured, README).
+    pub fn default_time_step_s(self) -> f64 {
+        match self {
+            ContactModel::RollingDiscs => 5e-3,
+            ContactModel::Frictionless => 3.5e-3,
+        }
+    }
+
+    /// Inner solver iterations this contact model needs by default: with one, the contact
+    /// forces of several touching phalanges and the joints of the closed chain are not converged
+    /// and the rig oscillates (contacts flicker near a loss, free phalanges chatter).
+    pub fn default_pgs_iterations(self) -> usize {
+        match self {
+            ContactModel::RollingDiscs => 8,
+            ContactModel::Frictionless => 4,
+        }
+    }
+}
+
+/// Settings of the rig (scenario section `[rig]`), SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RigSpec {
+    /// How the object touches the phalanges.
+    pub contact_model: ContactModel,
+    /// Simulation time step (s); `None` takes the contact model's default (see
+    /// [`RigSpec::time_step`]).
+    pub time_step_s: Option<f64>,
+    /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`).
+    pub substeps: usize,
+    /// Inner PGS iterations per substep (`num_internal_pgs_iterations`); `None` takes the contact
+    /// model's default (8 for rolling discs, 4 frictionless: with fewer, the discs' friction and
+    /// the closed chain of fingers, object and carriage are not converged and the rig oscillates).
+    pub pgs_iterations: Option<usize>,
+    /// Load-cell (DAQ) sample rate (Hz); each sample averages the steps since the last one.
+    pub sample_rate_hz: f64,
+    /// Contact natural frequency (Hz): stiff, so the disc does not sink into a jointed phalanx.
+    pub contact_frequency_hz: f64,
+    /// Contact damping ratio (critical: no bounce).
+    pub contact_damping_ratio: f64,
+    /// Material density of phalanges and discs (kg/m³).
+    pub density_kg_per_m3: f64,
+    /// The plate depth out of plane (m).
+    pub depth_m: f64,
+    /// Body angular damping of the phalanges during the pull (1/s). Not joint damping: it damps a
+    /// slow solver oscillation of the sliding fingers with sub-substeps; its bias is measured in
+    /// the README (quasi-static angular speeds are ~0.01 rad/s).
+    pub phalanx_damping_per_s: f64,
+    /// Joint limits (rad): the proximal joint [0, max] (the finger cannot fold through the palm),
+    /// the others [distal_min, max].
+    pub joint_max_rad: f64,
+    /// Lower limit of the joints beyond the proximal one (rad): a slight hyperextension
+    /// allowance, so that a straight free phalanx is not pressed against a stop.
+    pub distal_joint_min_rad: f64,
+    /// Friction coefficient of rolling discs and phalanges (rolling_discs only): high, so that
+    /// the discs roll instead of slipping.
+    pub disc_friction: f64,
+    /// Where the object starts above the palm before the grasp phase (m above r + t_p).
+    pub start_gap_m: f64,
+    /// Longest grasp phase (s).
+    pub grasp_max_time_s: f64,
+    /// Shortest grasp phase (s): the fingers close from their start pose for this long before a
+    /// calm object counts as a settled grasp (a calm object at the start is not yet grasped).
+    pub grasp_min_time_s: f64,
+    /// The speed under which the object counts as calm (m/s).
+    pub settle_speed_m_per_s: f64,
+    /// How long the object must stay calm for the grasp to count as settled (s): 20 steps at the
+    /// default time step, longer than one period of the object's settling oscillation.
+    pub settle_calm_s: f64,
+    /// Linear damping of the free object during the grasp phase only (1/s): it settles in the
+    /// grasp within ~0.5 s instead of oscillating in the undamped contact springs.
+    pub grasp_object_damping_per_s: f64,
+    /// Smallest angular damping of the phalanges during the grasp phase (1/s), whatever the
+    /// pull's [`RigSpec::phalanx_damping_per_s`]: closing fingers must not bounce off the object.
+    pub grasp_min_phalanx_damping_per_s: f64,
+    /// Steady time after the carriage is attached and before it moves (s): the prismatic joint's
+    /// constraint settles, so the first load-cell sample is the grasp's, not a transient.
+    pub carriage_hold_s: f64,
+    /// Contact hysteresis: a phalanx starts touching when its contact force exceeds
+    /// `touch_on_rel` · T_a / L and stops below `touch_off_rel` · T_a / L, so that solver noise on a
+    /// vanishing contact force gives one event, not a flicker.
+    pub touch_on_rel: f64,
+    /// See [`RigSpec::touch_on_rel`].
+    pub touch_off_rel: f64,
+    /// The pull ends this far past the loss of the last contact (m): the object is out of the
+    /// hand, not momentarily free.
+    pub release_travel_m: f64,
+    /// The object counts as snapped out of its quasi-static equilibrium (the rig's counterpart of
+    /// the static model's fold) when it moves across the pull direction this many times faster
+    /// than along it: |dv/du| above this.
+    pub snap_dv_du: f64,
+    /// Blow-up detection: runaway speed bound (m/s).
+    pub max_speed_m_per_s: f64,
+    /// Blow-up detection: penetration bound (m).
+    pub max_penetration_m: f64,
+}
+
+impl Default for RigSpec {
+    fn default() -> Self {
+        RigSpec {
+            contact_model: ContactModel::RollingDiscs,
+            time_step_s: None,
+            substeps: 4,
+            pgs_iterations: None,
+            sample_rate_hz: 100.0,
+            contact_frequency_hz: 1e4,
+            contact_damping_ratio: 1.0,
+            density_kg_per_m3: 2700.0,
+            depth_m: 10e-3,
+            phalanx_damping_per_s: 200.0,
+            joint_max_rad: 170f64.to_radians(),
+            distal_joint_min_rad: -10f64.to_radians(),
+            disc_friction: 1.0,
+            start_gap_m: 6.5e-3,
+            grasp_max_time_s: 4.0,
+            grasp_min_time_s: 0.5,
+            settle_speed_m_per_s: 1e-5,
+            settle_calm_s: 0.1,
+            grasp_object_damping_per_s: 20.0,
+            grasp_min_phalanx_damping_per_s: 5.0,
+            carriage_hold_s: 0.2,
+            touch_on_rel: 6e-3,
+            touch_off_rel: 3e-3,
+            release_travel_m: 1e-3,
+            snap_dv_du: 10.0,
+            max_speed_m_per_s: 50.0,
+            max_penetration_m: 2e-3,
+        }
+    }
+}
+
+impl RigSpec {
+    /// The time step in use (s).
+    pub fn time_step(&self) -> f64 {
+        self.time_step_s
+            .unwrap_or(self.contact_model.default_time_step_s())
+    }
+
+    /// The inner PGS iterations in use.
+    pub fn pgs(&self) -> usize {
+        self.pgs_iterations
+            .unwrap_or(self.contact_model.default_pgs_iterations())
+    }
+}

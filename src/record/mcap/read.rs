@@ -1,0 +1,58 @@
+//! Reading a handrig MCAP recording back, with the official `mcap` reader.
+
+use crate::record::RecordError;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// A recording read back: messages per topic (as JSON values, in file order) and the metadata.
+#[derive(Debug, Default)]
+pub struct Recording {
+    /// Per topic, (log time in ns, message) in file order.
+    pub topics: BTreeMap<String, Vec<(u64, serde_json::Value)>>,
+    /// Per topic, (schema name, schema encoding).
+    pub schemas: BTreeMap<String, (String, String)>,
+    /// The `handrig` metadata record.
+    pub metadata: BTreeMap<String, String>,
+    /// Whether the file has a summary section (it is finished).
+    pub has_summary: bool,
+}
+
+/// Read a handrig MCAP recording.
+pub fn read_recording(path: &Path) -> Result<Recording, RecordError> {
+    let bytes = std::fs::read(path).map_err(|source| RecordError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let mcap_err = |source| RecordError::Mcap {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut rec = Recording::default();
+    for m in mcap::MessageStream::new(&bytes).map_err(mcap_err)? {
+        let m = m.map_err(mcap_err)?;
+        let v: serde_json::Value =
+            serde_json::from_slice(&m.data).map_err(|e| RecordError::Format {
+                path: path.to_path_buf(),
+                what: format!("message on {} is not JSON: {e}", m.channel.topic),
+            })?;
+        if let Some(s) = &m.channel.schema {
+            rec.schemas
+                .entry(m.channel.topic.clone())
+                .or_insert((s.name.clone(), s.encoding.clone()));
+        }
+        rec.topics
+            .entry(m.channel.topic.clone())
+            .or_default()
+            .push((m.log_time, v));
+    }
+    if let Some(summary) = mcap::Summary::read(&bytes).map_err(mcap_err)? {
+        rec.has_summary = true;
+        for idx in &summary.metadata_indexes {
+            let md = mcap::read::metadata(&bytes, idx).map_err(mcap_err)?;
+            if md.name == "handrig" {
+                rec.metadata = md.metadata;
+            }
+        }
+    }
+    Ok(rec)
+}

@@ -1,0 +1,11 @@
+//! What people and programs read: the static analysis as the paper's Table 3, JSON and CSV
+//! ([`statics`]), and the pull test beside the static model, as a table and JSON ([`pull`]).
+//! The paper's units (mm, N, degrees) are used here and only here.
+
+pub mod pull;
+pub mod statics;
+
+/// Metres to millimetres, for output.
+pub(crate) fn mm(x: f64) -> f64 {
+    x * 1e3
+}

@@ -1,0 +1,134 @@
+//! A pull test's report for people and programs: the table `handrig pull` prints beside the
+//! static model, and the JSON object of `handrig pull --json`.
+
+use super::mm;
+use crate::pulltest::PullReport;
+use serde_json::{json, Value};
+use std::fmt::Write as _;
+
+impl PullReport {
+    /// The JSON object printed by `handrig pull --json`.
+    pub fn to_json(&self) -> Value {
+        let runs: Vec<Value> = self
+            .runs
+            .iter()
+            .map(|r| {
+                let c = &r.comparison;
+                json!({
+                    "angle_deg": r.angle_deg,
+                    "rig": {
+                        "equilibrium": {"x_mm": mm(r.rig.equilibrium.x), "y_mm": mm(r.rig.equilibrium.y),
+                                        "contacts": r.rig.grasp_contacts},
+                        "f_h_n": r.rig.f_h_n,
+                        "u_peak_mm": mm(r.rig.u_peak_m),
+                        "u_release_mm": r.rig.u_release_m.map(mm),
+                        "u_snap_mm": r.rig.u_snap_m.map(mm),
+                        "end": r.rig.end_reason(),
+                        "contact_model": self.scenario.rig.contact_model,
+                        "kinks": c.test.kinks,
+                        "zero_crossings_mm": c.test.zero_crossings_mm(),
+                    },
+                    "static": {
+                        "equilibrium": {"x_mm": mm(self.grasp.state.position.x), "y_mm": mm(self.grasp.state.position.y)},
+                        "f_h_refined_n": r.static_curve.f_h_refined_n,
+                        "f_h_n": r.static_curve.f_h_sampled_n,
+                        "u_peak_mm": mm(r.static_curve.u_peak_refined_m),
+                        "u_end_mm": mm(r.static_curve.u_end_m),
+                        "end": r.static_curve.end,
+                        "kinks": c.reference.kinks,
+                        "zero_crossings_mm": c.reference.zero_crossings_mm(),
+                    },
+                    "deviation": {
+                        "f_h_rel": c.peak_rel,
+                        "rms_rel": c.rms_rel,
+                        "equilibrium_mm": mm(r.equilibrium_deviation_m),
+                        "curves_agree": c.pass,
+                        "checks": c.checks,
+                    },
+                    "recording": r.recording.as_ref().map(|p| p.display().to_string()),
+                    "rerun_recording": r.rerun_recording.as_ref().map(|p| p.display().to_string()),
+                    "timing": {
+                        "wall_s": r.rig.wall_s,
+                        "sim_s": r.rig.sim_s,
+                        "steps": r.rig.steps,
+                        "time_step_ms": self.scenario.rig.time_step() * 1e3,
+                        "substeps": self.scenario.rig.substeps,
+                        "real_time_factor": r.rig.sim_s / r.rig.wall_s.max(1e-12),
+                    },
+                })
+            })
+            .collect();
+        json!({"scenario": self.scenario.name, "file": self.scenario.file, "runs": runs})
+    }
+
+    /// Side-by-side table of rig and static model, for humans.
+    pub fn to_table(&self) -> String {
+        let mut s = String::new();
+        let spec = &self.scenario.rig;
+        let _ = writeln!(
+            s,
+            "handrig pull test — scenario `{}` ({}), {} contact, dt = {} ms x {} substeps, DAQ {} Hz",
+            self.scenario.name,
+            self.scenario.file,
+            spec.contact_model,
+            spec.time_step() * 1e3,
+            spec.substeps,
+            spec.sample_rate_hz
+        );
+        let _ = writeln!(
+            s,
+            "static grasp at ({:.3}, {:.3}) mm",
+            mm(self.grasp.state.position.x),
+            mm(self.grasp.state.position.y)
+        );
+        let _ = writeln!(
+            s,
+            "{:>6} | {:>17} | {:>8} {:>8} | {:>9} {:>9} | {:>9} {:>9} | {:>7} {:>7} | {:>6} | wall s",
+            "W (°)",
+            "rig grasp (mm)",
+            "rig F_h",
+            "stat F_h",
+            "rig peak",
+            "stat peak",
+            "release",
+            "stat end",
+            "F_h dev",
+            "rms",
+            "agree",
+        );
+        for r in &self.runs {
+            let c = &r.comparison;
+            let _ = writeln!(
+                s,
+                "{:>6.1} | ({:>6.3}, {:>7.3}) | {:>8.4} {:>8.4} | {:>9.2} {:>9.2} | {:>9} {:>9.2} | {:>6.2}% {:>6.2}% | {:>6} | {:.3}",
+                r.angle_deg,
+                mm(r.rig.equilibrium.x),
+                mm(r.rig.equilibrium.y),
+                r.rig.f_h_n,
+                r.static_curve.f_h_refined_n,
+                mm(r.rig.u_peak_m),
+                mm(r.static_curve.u_peak_refined_m),
+                r.rig.u_release_m.map_or("-".into(), |u| format!("{:.2}", mm(u))),
+                mm(r.static_curve.u_end_m),
+                100.0 * c.peak_rel,
+                100.0 * c.rms_rel,
+                if c.pass { "yes" } else { "NO" },
+                r.rig.wall_s
+            );
+        }
+        for r in &self.runs {
+            if let Some(p) = &r.recording {
+                let _ = writeln!(s, "recording: {}", p.display());
+            }
+            if let Some(p) = &r.rerun_recording {
+                let _ = writeln!(
+                    s,
+                    "recording: {} (open with `rerun {}`)",
+                    p.display(),
+                    p.display()
+                );
+            }
+        }
+        s
+    }
+}

@@ -1,0 +1,115 @@
+//! Everything the static model says about one scenario at once (Table 3 and beyond): the grasp,
+//! the ability to grasp, the hold curves, Q_hold, the weakest direction and the pinch saddle.
+
+use super::field::pinch_equilibrium;
+use super::grasp::{find_grasp, radius_search, GraspOutcome, RadiusSearch};
+use super::hold::{
+    hold_summary, weakest_direction, weakest_grid_rad, HoldOptions, HoldSummary, WeakestDirection,
+};
+use super::{HandState, StaticModel};
+use crate::model::Scenario;
+use crate::progress::{silent, SharedProgress};
+
+/// How precisely the weakest direction is refined between its grid neighbours (rad).
+pub const WEAKEST_ANGLE_TOL_RAD: f64 = 1e-4 * std::f64::consts::PI / 180.0;
+
+/// What to compute besides the grasp.
+#[derive(Clone)]
+pub struct StaticRequest {
+    /// Pull directions (degrees); the scenario's when `None`.
+    pub directions_deg: Option<Vec<f64>>,
+    /// Search the weakest direction over (0°, 180°).
+    pub weakest: bool,
+    /// Where the weakest-direction sweep reports its progress.
+    pub progress: SharedProgress,
+}
+
+impl Default for StaticRequest {
+    fn default() -> Self {
+        StaticRequest {
+            directions_deg: None,
+            weakest: true,
+            progress: silent(),
+        }
+    }
+}
+
+impl std::fmt::Debug for StaticRequest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("StaticRequest")
+            .field("directions_deg", &self.directions_deg)
+            .field("weakest", &self.weakest)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Everything the static model says about a scenario.
+#[derive(Clone, Debug)]
+pub struct StaticAnalysis {
+    /// The scenario analysed.
+    pub scenario: Scenario,
+    /// Its static model.
+    pub model: StaticModel,
+    /// The stable grasp of its object, or why there is none.
+    pub grasp: GraspOutcome,
+    /// The ability to grasp: the radius search and Q_grasp.
+    pub radii: RadiusSearch,
+    /// `None` when the object has no stable grasp.
+    pub hold: Option<HoldSummary>,
+    /// The pull directions of the hold curves (degrees).
+    pub directions_deg: Vec<f64>,
+    /// The weakest direction, when searched and graspable.
+    pub weakest: Option<WeakestDirection>,
+    /// The unstable pinch equilibrium above the grasp (the work field's saddle), if any.
+    pub pinch: Option<HandState>,
+}
+
+/// Run the static model on a scenario: grasp, radius search, hold curves, weakest direction.
+pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
+    let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
+    let grasp = find_grasp(&model);
+    let radii = radius_search(
+        &scenario.hand,
+        scenario.object_radius_m,
+        scenario.analysis.radius_step_m,
+    );
+    let directions_deg = req
+        .directions_deg
+        .clone()
+        .unwrap_or_else(|| scenario.pull.directions_deg.clone());
+    let opts = HoldOptions::for_scenario(scenario);
+    let (hold, weakest) = match &grasp {
+        Ok(g) => {
+            let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
+            let hold = hold_summary(&model, g, &rad, &opts);
+            let weakest = if req.weakest {
+                weakest_direction(
+                    &model,
+                    g,
+                    &weakest_grid_rad(&scenario.analysis),
+                    WEAKEST_ANGLE_TOL_RAD,
+                    &opts,
+                    &*req.progress,
+                )
+            } else {
+                None
+            };
+            (Some(hold), weakest)
+        }
+        Err(_) => (None, None),
+    };
+    let pinch = grasp
+        .as_ref()
+        .ok()
+        .and_then(|g| pinch_equilibrium(&model, g));
+    StaticAnalysis {
+        pinch,
+        scenario: scenario.clone(),
+        model,
+        grasp,
+        radii,
+        hold,
+        directions_deg,
+        weakest,
+    }
+}

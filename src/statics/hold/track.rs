@@ -1,0 +1,237 @@
+//! Following the object along one pull line: at each displacement u, the stable root across the
+//! pull direction (Eq. 18), or the object on the palm, and the disturbing force there (Eq. 19).
+
+use super::{HoldPoint, PointKind};
+use crate::math::{brent, Vec2};
+use crate::statics::finger::Policy;
+use crate::statics::grasp::Grasp;
+use crate::statics::{HandState, NoEquilibrium, StaticModel};
+
+/// The straight line the object is pulled along.
+pub(super) struct PullLine<'a> {
+    model: &'a StaticModel,
+    origin: Vec2,
+    pub(super) eu: Vec2,
+    ev: Vec2,
+    palm: f64,
+    fscale: f64,
+}
+
+pub(super) enum TrackError {
+    NoEquilibrium(NoEquilibrium),
+    Fold,
+}
+
+#[derive(Clone, Copy)]
+pub(super) struct Tracked {
+    pub(super) v: f64,
+    pub(super) state: HandState,
+    pub(super) palm_n: f64,
+}
+
+impl<'a> PullLine<'a> {
+    /// The line through the grasp along W = `angle_rad`.
+    pub(super) fn new(model: &'a StaticModel, grasp: &Grasp, angle_rad: f64) -> PullLine<'a> {
+        PullLine {
+            model,
+            origin: grasp.state.position,
+            eu: Vec2::new(angle_rad.cos(), angle_rad.sin()),
+            ev: Vec2::new(-angle_rad.sin(), angle_rad.cos()),
+            palm: model.palm_height_m(),
+            fscale: model.hand().force_scale_n(),
+        }
+    }
+
+    /// The model the line is in.
+    pub(super) fn model(&self) -> &'a StaticModel {
+        self.model
+    }
+
+    /// The object centre at displacement u along e_u and v across it.
+    fn position(&self, u: f64, v: f64) -> Vec2 {
+        self.origin + self.eu * u + self.ev * v
+    }
+
+    /// g(v) = F_c·e_v at (u, v): Eq. 18 asks for its stable root.
+    fn g(&self, u: f64, v: f64, hint: &HandState) -> Result<(f64, HandState), TrackError> {
+        let s = self
+            .model
+            .solve(self.position(u, v), Some(hint), Policy::Continue)
+            .map_err(TrackError::NoEquilibrium)?;
+        Ok((s.force.dot(&self.ev), s))
+    }
+
+    /// The v-range the palm allows at displacement u.
+    fn v_domain(&self, u: f64) -> (f64, f64) {
+        let ey = self.ev.y;
+        let y0 = self.origin.y + self.eu.y * u;
+        if ey.abs() < 1e-12 {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        } else {
+            let vp = (self.palm - y0) / ey;
+            if ey > 0.0 {
+                (vp, f64::INFINITY)
+            } else {
+                (f64::NEG_INFINITY, vp)
+            }
+        }
+    }
+
+    fn palm_equilibrium(&self, v: f64, g: f64, state: HandState) -> Option<Tracked> {
+        // (F_c + N e_y)·e_v = 0 with N ≥ 0 (Eqs. 16-17 along the free direction).
+        let n = -g / self.ev.y;
+        (n >= 0.0).then_some(Tracked {
+            v,
+            state,
+            palm_n: n,
+        })
+    }
+
+    /// The stable equilibrium across the pull direction at displacement u, searched from
+    /// `v_guess` no further than `window`.
+    pub(super) fn track(
+        &self,
+        u: f64,
+        v_guess: f64,
+        window: f64,
+        hint: &HandState,
+    ) -> Result<Tracked, TrackError> {
+        let (vmin, vmax) = self.v_domain(u);
+        if vmin > vmax {
+            return Err(TrackError::NoEquilibrium(NoEquilibrium::BelowPalm {
+                y_m: self.origin.y + self.eu.y * u,
+                palm_m: self.palm,
+            }));
+        }
+        let v0 = v_guess.clamp(vmin, vmax);
+        let (g0, s0) = self.g(u, v0, hint)?;
+        let tiny = 1e-12 * self.fscale;
+        if g0.abs() <= tiny {
+            return Ok(Tracked {
+                v: v0,
+                state: s0,
+                palm_n: 0.0,
+            });
+        }
+        if let Some(t) = self.secant(u, v0, g0, &s0, v_guess, window, (vmin, vmax)) {
+            return Ok(t);
+        }
+        let dir = if g0 > 0.0 { 1.0 } else { -1.0 };
+        let bound = if dir > 0.0 { vmax } else { vmin };
+        if v0 == bound {
+            return self.palm_equilibrium(v0, g0, s0).ok_or(TrackError::Fold);
+        }
+        let mut a = v0;
+        let mut fa = g0;
+        let mut sa = s0;
+        let mut step = (window / 64.0).max(1e-9);
+        loop {
+            let mut b = a + dir * step;
+            let at_bound = if dir > 0.0 { b >= bound } else { b <= bound };
+            if at_bound {
+                b = bound;
+            }
+            let (fb, sb) = self.g(u, b, &sa)?;
+            if fb.signum() != fa.signum() || fb.abs() <= tiny {
+                let hint_state = sa;
+                let f = |v: f64| self.g(u, v, &hint_state).ok().map(|(g, _)| g);
+                let root = brent(f, a, b, fa, fb, 1e-13 * self.model.hand().finger_length_m())
+                    .ok_or(TrackError::Fold)?;
+                let (_, s) = self.g(u, root, &hint_state)?;
+                return Ok(Tracked {
+                    v: root,
+                    state: s,
+                    palm_n: 0.0,
+                });
+            }
+            if at_bound {
+                return self.palm_equilibrium(b, fb, sb).ok_or(TrackError::Fold);
+            }
+            if (b - v_guess).abs() >= window {
+                return Err(TrackError::Fold);
+            }
+            a = b;
+            fa = fb;
+            sa = sb;
+            step *= 2.0;
+        }
+    }
+
+    /// Fast path of [`Self::track`]: secant iterations from the predicted v. Accepted only when
+    /// they converge inside the window and the domain onto a root where g decreases (stable).
+    #[allow(clippy::too_many_arguments)]
+    fn secant(
+        &self,
+        u: f64,
+        v0: f64,
+        g0: f64,
+        s0: &HandState,
+        v_guess: f64,
+        window: f64,
+        (vmin, vmax): (f64, f64),
+    ) -> Option<Tracked> {
+        let length = self.model.hand().finger_length_m();
+        let tiny = 1e-12 * self.fscale;
+        let (mut va, mut ga) = (v0, g0);
+        let mut vb = v0 + 1e-6 * length * if g0 > 0.0 { 1.0 } else { -1.0 };
+        if vb < vmin || vb > vmax {
+            return None;
+        }
+        let (mut gb, mut sb) = self.g(u, vb, s0).ok()?;
+        for _ in 0..8 {
+            let slope = (gb - ga) / (vb - va);
+            if slope.is_nan() || slope >= 0.0 {
+                return None;
+            }
+            if gb.abs() <= tiny {
+                return Some(Tracked {
+                    v: vb,
+                    state: sb,
+                    palm_n: 0.0,
+                });
+            }
+            let vc = vb - gb / slope;
+            if (vc - v_guess).abs() > window || vc < vmin || vc > vmax {
+                return None;
+            }
+            let (gc, sc) = self.g(u, vc, &sb).ok()?;
+            if !sc.same_contacts(&sb) {
+                return None;
+            }
+            let converged = (vc - vb).abs() < 1e-12 * length;
+            va = vb;
+            ga = gb;
+            vb = vc;
+            gb = gc;
+            sb = sc;
+            if converged || gb.abs() <= tiny {
+                let slope = (gb - ga) / (vb - va);
+                return (slope < 0.0 || gb.abs() <= tiny).then_some(Tracked {
+                    v: vb,
+                    state: sb,
+                    palm_n: 0.0,
+                });
+            }
+        }
+        None
+    }
+
+    /// The curve point of a tracked state: the disturbing force F = −(F_c + N e_y)·e_u (Eq. 19),
+    /// positive when the fingers pull the object back.
+    pub(super) fn point(&self, u: f64, t: &Tracked, kind: PointKind) -> HoldPoint {
+        let total = t.state.force + Vec2::new(0.0, t.palm_n); // Eq. 19
+        HoldPoint {
+            u_m: u,
+            v_m: t.v,
+            state: t.state,
+            palm_reaction_n: t.palm_n,
+            force_n: -total.dot(&self.eu),
+            kind,
+        }
+    }
+}
+
+/// Whether two tracked states have the same contacts, the palm included.
+pub(super) fn same_contacts(a: &Tracked, b: &Tracked) -> bool {
+    a.state.same_contacts(&b.state) && (a.palm_n > 0.0) == (b.palm_n > 0.0)
+}
