@@ -1,22 +1,16 @@
 //! A broken scenario file makes `handrig static` exit non-zero with a message that names the
 //! file, the key and the rule, and never panics.
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
-const BASE: &str = include_str!("../scenarios/two_phalanx.toml");
+use common::two_phalanx_with as replace;
 
 fn write(name: &str, text: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("handrig-bad-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(format!("{name}.toml"));
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-fn replace(from: &str, to: &str) -> String {
-    assert!(BASE.contains(from), "base scenario has no `{from}`");
-    BASE.replacen(from, to, 1)
+    common::write_scenario(&dir, name, text)
 }
 
 /// Run `handrig static` on `text` and check the error names the file, the key and the rule.

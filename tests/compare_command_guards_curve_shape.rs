@@ -1,20 +1,10 @@
 //! `handrig compare A B` compares two force-displacement curves shape by shape and exits
 //! non-zero when they differ beyond the tolerances: what a hand designer puts in their own CI.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn handrig(args: &[&str]) -> (i32, String, String) {
-    let o = Command::new(env!("CARGO_BIN_EXE_handrig"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        o.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&o.stdout).into_owned(),
-        String::from_utf8_lossy(&o.stderr).into_owned(),
-    )
-}
+use common::handrig;
+use std::path::PathBuf;
 
 fn dir() -> PathBuf {
     let d = std::env::temp_dir().join(format!("handrig-compare-{}", std::process::id()));

@@ -3,6 +3,8 @@
 //! the same scenario record identical messages; an existing recording is never overwritten
 //! unless `--force` is given.
 
+mod common;
+
 use handrig::record::mcap::{
     read_recording, CARRIAGE, CONTACTS, EVENTS, JOINTS, LOAD_CELL, STATIC_CURVE,
 };
@@ -11,14 +13,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn short_scenario(dir: &Path) -> PathBuf {
-    let text = include_str!("../scenarios/two_phalanx.toml").replace(
-        "speed_mm_per_s = 1.76",
-        "speed_mm_per_s = 1.76\nmax_travel_mm = 6.0",
-    );
-    std::fs::create_dir_all(dir).unwrap();
-    let p = dir.join("short.toml");
-    std::fs::write(&p, text).unwrap();
-    p
+    common::short_scenario(dir, 6.0)
 }
 
 fn pull(scenario: &Path, out: &Path, extra: &[&str]) -> Value {

@@ -4,6 +4,8 @@
 //! on the recordings this test leaves in `$HANDRIG_RRD_OUT`.)
 #![cfg(feature = "rerun")]
 
+mod common;
+
 use std::path::PathBuf;
 use std::process::Command;
 
@@ -19,12 +21,7 @@ fn a_pull_writes_a_finished_rerun_recording() {
     let dir = out_dir();
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let text = include_str!("../scenarios/two_phalanx.toml").replace(
-        "speed_mm_per_s = 1.76",
-        "speed_mm_per_s = 1.76\nmax_travel_mm = 8.0",
-    );
-    let scen = dir.join("short.toml");
-    std::fs::write(&scen, text).unwrap();
+    let scen = common::short_scenario(&dir, 8.0);
     let out = Command::new(env!("CARGO_BIN_EXE_handrig"))
         .arg("pull")
         .arg(&scen)

@@ -1,20 +1,10 @@
 //! `handrig static` prints a Table-3-like table for humans, exactly one JSON object with the
 //! documented keys for machines, and CSV curves on request.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
 
-fn handrig(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_handrig"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::handrig_ok as handrig;
+use serde_json::Value;
 
 #[test]
 fn json_output_is_one_object_with_the_documented_keys() {

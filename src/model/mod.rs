@@ -6,6 +6,7 @@ pub mod contacts;
 pub mod hand;
 pub mod rig_spec;
 pub mod scenario;
+mod validate;
 
 pub use contacts::{
     BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side,

@@ -1,0 +1,460 @@
+//! The scenario file's raw form as TOML gives it (with spans), and its validation: one check per
+//! section, every problem collected with its line, column, key, value and rule.
+
+use super::hand::{Hand, MAX_PHALANGES};
+use super::rig_spec::{ContactModel, RigSpec};
+use super::scenario::{AnalysisSpec, Problem, PullSpec};
+use serde::de::IntoDeserializer;
+use serde::Deserialize;
+use std::ops::Range;
+use toml::Spanned;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawScenario {
+    pub(super) name: Spanned<String>,
+    pub(super) hand: RawHand,
+    pub(super) object: RawObject,
+    pub(super) pull: RawPull,
+    #[serde(default)]
+    pub(super) analysis: RawAnalysis,
+    #[serde(default)]
+    pub(super) rig: RawRig,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawRig {
+    contact_model: Option<Spanned<String>>,
+    time_step_ms: Option<Spanned<f64>>,
+    substeps: Option<Spanned<i64>>,
+    pgs_iterations: Option<Spanned<i64>>,
+    sample_rate_hz: Option<Spanned<f64>>,
+    contact_frequency_hz: Option<Spanned<f64>>,
+    phalanx_damping_per_s: Option<Spanned<f64>>,
+    density_kg_per_m3: Option<Spanned<f64>>,
+    depth_mm: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawHand {
+    half_palm_width_mm: Spanned<f64>,
+    thickness_mm: Spanned<f64>,
+    cable_tension_n: Spanned<f64>,
+    phalanx_lengths_mm: Spanned<Vec<Spanned<f64>>>,
+    pulley_radii_mm: Spanned<Vec<Spanned<f64>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawObject {
+    radius_mm: Spanned<f64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPull {
+    directions_deg: Spanned<Vec<Spanned<f64>>>,
+    speed_mm_per_s: Spanned<f64>,
+    max_travel_mm: Option<Spanned<f64>>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawAnalysis {
+    radius_step_mm: Option<Spanned<f64>>,
+    sample_step_mm: Option<Spanned<f64>>,
+    weakest_step_deg: Option<Spanned<f64>>,
+}
+
+/// 1-based line and column of a byte offset.
+fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let offset = offset.min(src.len());
+    let before = &src[..offset];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// The dotted key written on the line holding `offset` (the table header before it, plus the
+/// key before `=`), for errors whose message does not name it.
+fn key_at(src: &str, offset: usize) -> String {
+    let offset = offset.min(src.len());
+    let line_start = src[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = src[offset..].find('\n').map_or(src.len(), |i| offset + i);
+    let line = &src[line_start..line_end];
+    let table = src[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && !l.starts_with("[["))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim().to_string());
+    let trimmed = line.trim();
+    if trimmed.starts_with('[') {
+        return trimmed
+            .trim_matches(|c| c == '[' || c == ']')
+            .trim()
+            .to_string();
+    }
+    let key = line.split('=').next().unwrap_or("").trim().to_string();
+    match table {
+        Some(t) if !key.is_empty() => format!("{t}.{key}"),
+        Some(t) => t,
+        None => key,
+    }
+}
+
+pub(super) struct Checker<'a> {
+    src: &'a str,
+    pub(super) problems: Vec<Problem>,
+}
+
+impl<'a> Checker<'a> {
+    /// A checker of `src` with no problems yet.
+    pub(super) fn new(src: &'a str) -> Checker<'a> {
+        Checker {
+            src,
+            problems: Vec::new(),
+        }
+    }
+}
+
+impl Checker<'_> {
+    fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
+        let (line, column) = line_col(self.src, span.start);
+        let value = self.src.get(span.clone()).unwrap_or("").trim().to_string();
+        self.problems.push(Problem {
+            line,
+            column,
+            key: key.to_string(),
+            value,
+            rule: rule.into(),
+        });
+    }
+
+    /// A finite, strictly positive number no larger than a physical bound for its unit.
+    fn positive(&mut self, v: &Spanned<f64>, key: &str) -> f64 {
+        let x = *v.get_ref();
+        let max = max_for(key);
+        if !x.is_finite() {
+            self.push(v.span(), key, "must be a finite number");
+        } else if x <= 0.0 {
+            self.push(v.span(), key, "must be greater than zero");
+        } else if x > max {
+            self.push(
+                v.span(),
+                key,
+                format!("must be at most {max:e} (a bound for its unit)"),
+            );
+        }
+        x
+    }
+
+    fn positive_list(&mut self, v: &Spanned<Vec<Spanned<f64>>>, key: &str) -> Vec<f64> {
+        if v.get_ref().is_empty() {
+            self.push(v.span(), key, "must list at least one phalanx (N >= 1)");
+        }
+        v.get_ref()
+            .iter()
+            .enumerate()
+            .map(|(i, x)| self.positive(x, &format!("{key}[{i}]")))
+            .collect()
+    }
+}
+
+/// Upper bounds that keep every computation finite: 100 m for lengths, 1 MN for forces.
+fn max_for(key: &str) -> f64 {
+    let unit = key.split('[').next().unwrap_or(key);
+    if unit.ends_with("_mm") {
+        1e5
+    } else if unit.ends_with("_n") {
+        1e6
+    } else if unit.ends_with("_mm_per_s") {
+        1e4
+    } else if unit.ends_with("_hz") {
+        1e7
+    } else {
+        1e9
+    }
+}
+
+/// The one problem of text that is not TOML or does not have the scenario's keys and types.
+pub(super) fn syntax_problem(text: &str, e: &toml::de::Error) -> Problem {
+    let span = e.span().unwrap_or(0..0);
+    let (line, column) = line_col(text, span.start);
+    let msg = e.message().trim().to_string();
+    let missing = msg.starts_with("missing field");
+    let key = match msg.split('`').nth(1) {
+        Some(k) if missing => {
+            // The span is the table that lacks the key: its header, or the document.
+            let line = text[span.start.min(text.len())..]
+                .lines()
+                .next()
+                .unwrap_or("");
+            let t = line.trim();
+            if t.starts_with('[') && !t.starts_with("[[") {
+                format!("{}.{k}", t.trim_matches(|c| c == '[' || c == ']').trim())
+            } else {
+                k.to_string()
+            }
+        }
+        _ => key_at(text, span.start),
+    };
+    let value = if missing {
+        String::new()
+    } else {
+        text.get(span)
+            .unwrap_or("")
+            .trim()
+            .chars()
+            .take(60)
+            .collect()
+    };
+    Problem {
+        line,
+        column,
+        key,
+        value,
+        rule: msg,
+    }
+}
+
+const MM: f64 = 1e-3;
+
+impl Checker<'_> {
+    /// `name`: a file-name-safe word.
+    pub(super) fn name(&mut self, raw: &Spanned<String>) -> String {
+        let name = raw.get_ref().clone();
+        let safe = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-' || c == '.';
+        if name.is_empty() || !name.chars().all(safe) {
+            self.push(
+                raw.span(),
+                "name",
+                "must be a non-empty file-name-safe word (letters, digits, _ - .)",
+            );
+        }
+        name
+    }
+
+    /// `[hand]`: positive lengths, one radius per phalanx, at most 16 phalanges.
+    pub(super) fn hand(&mut self, h: &RawHand) -> Hand {
+        let b = self.positive(&h.half_palm_width_mm, "hand.half_palm_width_mm");
+        let t = self.positive(&h.thickness_mm, "hand.thickness_mm");
+        let fa = self.positive(&h.cable_tension_n, "hand.cable_tension_n");
+        let lengths = self.positive_list(&h.phalanx_lengths_mm, "hand.phalanx_lengths_mm");
+        let radii = self.positive_list(&h.pulley_radii_mm, "hand.pulley_radii_mm");
+        if lengths.len() > MAX_PHALANGES {
+            self.push(
+                h.phalanx_lengths_mm.span(),
+                "hand.phalanx_lengths_mm",
+                format!(
+                    "has {} phalanges; at most {MAX_PHALANGES} are supported",
+                    lengths.len()
+                ),
+            );
+        }
+        if radii.len() != lengths.len() {
+            self.push(
+                h.pulley_radii_mm.span(),
+                "hand.pulley_radii_mm",
+                format!(
+                    "must have one radius per phalanx: {} radii for {} phalanges in hand.phalanx_lengths_mm",
+                    radii.len(),
+                    lengths.len()
+                ),
+            );
+        }
+        Hand {
+            half_palm_width_m: b * MM,
+            thickness_m: t * MM,
+            cable_tension_n: fa,
+            phalanx_lengths_m: lengths.iter().map(|l| l * MM).collect(),
+            pulley_radii_m: radii.iter().map(|r| r * MM).collect(),
+        }
+    }
+
+    /// `[object]`: a positive radius the hand can span (Eq. 1), and fingers that reach it.
+    pub(super) fn object(&mut self, o: &RawObject, raw_hand: &RawHand, hand: &Hand) -> f64 {
+        let r = self.positive(&o.radius_mm, "object.radius_mm");
+        let b = hand.half_palm_width_m / MM;
+        let finger = hand.finger_length_m() / MM;
+        let usable = |x: f64| x.is_finite() && x > 0.0;
+        let span = 2.0 * finger + 2.0 * b;
+        if usable(r) && usable(finger) && b.is_finite() && std::f64::consts::PI * r > span {
+            self.push(
+                o.radius_mm.span(),
+                "object.radius_mm",
+                format!(
+                    "the object is larger than the hand can span: half its circumference, π r = {:.1} mm, exceeds the span 2L + 2B = {:.1} mm (Eq. 1)",
+                    std::f64::consts::PI * r,
+                    span
+                ),
+            );
+        }
+        if usable(b) && usable(finger) && b >= finger {
+            self.push(
+                raw_hand.half_palm_width_mm.span(),
+                "hand.half_palm_width_mm",
+                format!(
+                    "the fingers cannot reach the object at all: B = {b} mm is not less than the finger length L = {finger} mm, so straight fingers do not reach an object between them"
+                ),
+            );
+        }
+        r * MM
+    }
+
+    /// `[pull]`: directions strictly inside (0°, 180°), a positive speed and travel (default 2L).
+    pub(super) fn pull(&mut self, p: &RawPull, finger_length_m: f64) -> PullSpec {
+        if p.directions_deg.get_ref().is_empty() {
+            self.push(
+                p.directions_deg.span(),
+                "pull.directions_deg",
+                "must list at least one direction",
+            );
+        }
+        let mut dirs = Vec::new();
+        for (i, d) in p.directions_deg.get_ref().iter().enumerate() {
+            let w = *d.get_ref();
+            let key = format!("pull.directions_deg[{i}]");
+            if !w.is_finite() {
+                self.push(d.span(), &key, "must be a finite number");
+            } else if w <= 0.0 || w >= 180.0 {
+                self.push(
+                    d.span(),
+                    &key,
+                    "must lie strictly between 0 and 180 degrees (measured from the palm surface)",
+                );
+            }
+            dirs.push(w);
+        }
+        let speed = self.positive(&p.speed_mm_per_s, "pull.speed_mm_per_s");
+        let max_travel_m = match &p.max_travel_mm {
+            Some(v) => self.positive(v, "pull.max_travel_mm") * MM,
+            None => 2.0 * finger_length_m,
+        };
+        PullSpec {
+            directions_deg: dirs,
+            speed_m_per_s: speed * MM,
+            max_travel_m,
+        }
+    }
+
+    /// `[analysis]`: positive grid steps (1 mm, 1 mm, 1° by default), the angle step below 90°.
+    pub(super) fn analysis(&mut self, a: &RawAnalysis) -> AnalysisSpec {
+        let mut opt = |v: &Option<Spanned<f64>>, key: &str| match v {
+            Some(v) => self.positive(v, key),
+            None => 1.0,
+        };
+        let radius_step = opt(&a.radius_step_mm, "analysis.radius_step_mm");
+        let sample_step = opt(&a.sample_step_mm, "analysis.sample_step_mm");
+        let weakest_step = opt(&a.weakest_step_deg, "analysis.weakest_step_deg");
+        if let Some(v) = &a.weakest_step_deg {
+            if *v.get_ref() >= 90.0 {
+                self.push(
+                    v.span(),
+                    "analysis.weakest_step_deg",
+                    "must be below 90 degrees",
+                );
+            }
+        }
+        AnalysisSpec {
+            radius_step_m: radius_step * MM,
+            sample_step_m: sample_step * MM,
+            weakest_step_rad: weakest_step.to_radians(),
+        }
+    }
+
+    /// `[rig]`: a known contact model, a step of at most 20 ms, 1-64 substeps and iterations, a
+    /// DAQ period not shorter than the step, positive physical settings.
+    pub(super) fn rig(&mut self, r: &RawRig) -> RigSpec {
+        let mut spec = RigSpec::default();
+        if let Some(m) = &r.contact_model {
+            let parsed: Result<ContactModel, serde::de::value::Error> =
+                ContactModel::deserialize(m.get_ref().as_str().into_deserializer());
+            match parsed {
+                Ok(model) => spec.contact_model = model,
+                Err(e) => self.push(
+                    m.span(),
+                    "rig.contact_model",
+                    format!("must be one of the contact models: {e}"),
+                ),
+            }
+        }
+        if let Some(v) = &r.time_step_ms {
+            let dt = self.positive(v, "rig.time_step_ms");
+            if dt.is_finite() && dt > 20.0 {
+                self.push(
+                    v.span(),
+                    "rig.time_step_ms",
+                    "must be at most 20 ms: the stiff contacts need a small step",
+                );
+            }
+            spec.time_step_s = Some(dt * 1e-3);
+        }
+        if let Some(n) = self.count(&r.substeps, "rig.substeps", 64) {
+            spec.substeps = n;
+        }
+        spec.pgs_iterations = self.count(&r.pgs_iterations, "rig.pgs_iterations", 64);
+        if let Some(v) = &r.sample_rate_hz {
+            spec.sample_rate_hz = self.positive(v, "rig.sample_rate_hz");
+        }
+        self.daq_period(r, &spec);
+        if let Some(v) = &r.contact_frequency_hz {
+            spec.contact_frequency_hz = self.positive(v, "rig.contact_frequency_hz");
+        }
+        if let Some(v) = &r.phalanx_damping_per_s {
+            let c = *v.get_ref();
+            if !c.is_finite() || c < 0.0 {
+                self.push(
+                    v.span(),
+                    "rig.phalanx_damping_per_s",
+                    "must be a finite number >= 0",
+                );
+            }
+            spec.phalanx_damping_per_s = c;
+        }
+        if let Some(v) = &r.density_kg_per_m3 {
+            spec.density_kg_per_m3 = self.positive(v, "rig.density_kg_per_m3");
+        }
+        if let Some(v) = &r.depth_mm {
+            spec.depth_m = self.positive(v, "rig.depth_mm") * 1e-3;
+        }
+        spec
+    }
+
+    /// An optional integer from 1 to `max`.
+    fn count(&mut self, v: &Option<Spanned<i64>>, key: &str, max: i64) -> Option<usize> {
+        let v = v.as_ref()?;
+        let x = *v.get_ref();
+        if x < 1 || x > max {
+            self.push(v.span(), key, format!("must be an integer from 1 to {max}"));
+            None
+        } else {
+            Some(x as usize)
+        }
+    }
+
+    /// The DAQ sample period must not be shorter than the time step; the problem names the key
+    /// the user wrote (the rate, else the step).
+    fn daq_period(&mut self, r: &RawRig, spec: &RigSpec) {
+        let hz = spec.sample_rate_hz;
+        if !(hz.is_finite() && hz > 0.0 && 1.0 / hz < spec.time_step() * (1.0 - 1e-9)) {
+            return;
+        }
+        let (span, key) = match (&r.sample_rate_hz, &r.time_step_ms) {
+            (Some(v), _) => (v.span(), "rig.sample_rate_hz"),
+            (None, Some(v)) => (v.span(), "rig.time_step_ms"),
+            (None, None) => (0..0, "rig.sample_rate_hz"),
+        };
+        self.push(
+            span,
+            key,
+            format!(
+                "the DAQ sample period {:.3} ms is shorter than the time step {:.3} ms",
+                1e3 / hz,
+                spec.time_step() * 1e3
+            ),
+        );
+    }
+}
