@@ -6,7 +6,10 @@ use crate::curve::{compare, Comparison, Curve, Tolerances};
 use crate::model::{ContactModel, Scenario};
 use crate::progress::{silent, SharedProgress};
 use crate::record::mcap::McapRecorder;
-use crate::record::{Format, Outcome, Published, RecordError, Recorder, Recorders};
+use crate::record::{
+    read_curve, CurveError, Format, NamedComparison, Outcome, PairOutcome, Published, RecordError,
+    Recorder, Recorders, QUASI_STATIC_END_KEY,
+};
 use crate::rig::{run_pull, PullSetup, RigError, RigRun};
 use crate::statics::{find_grasp, hold_curve, Grasp, HoldCurve, HoldOptions, NoGrasp, StaticModel};
 use std::collections::BTreeMap;
@@ -30,8 +33,13 @@ pub struct PullRequest {
     pub out_dir: Option<PathBuf>,
     /// Overwrite existing recordings.
     pub force: bool,
-    /// The curve comparison's tolerances.
+    /// The curve comparison's tolerances, rig against static model.
     pub tolerances: Tolerances,
+    /// A folder of earlier recordings: each new rig curve is compared with the recording of the
+    /// same scenario and direction there.
+    pub baseline: Option<PathBuf>,
+    /// Tolerances of the rig against its baseline ([`Tolerances::rig_against_rig`] by default).
+    pub baseline_tolerances: Tolerances,
     /// Set (by a signal handler) to stop: the current run ends, its recording is finished and
     /// marked incomplete.
     pub stop: Option<Arc<AtomicBool>>,
@@ -63,6 +71,8 @@ impl Default for PullRequest {
             out_dir: Some(PathBuf::from("recordings")),
             force: false,
             tolerances: Tolerances::default(),
+            baseline: None,
+            baseline_tolerances: Tolerances::rig_against_rig(),
             stop: None,
             rerun: if cfg!(feature = "rerun") {
                 RerunOutput::File
@@ -82,6 +92,7 @@ impl std::fmt::Debug for PullRequest {
             .field("out_dir", &self.out_dir)
             .field("force", &self.force)
             .field("tolerances", &self.tolerances)
+            .field("baseline", &self.baseline)
             .field("rerun", &self.rerun)
             .finish_non_exhaustive()
     }
@@ -104,6 +115,15 @@ pub struct PullResult {
     pub recording: Option<PathBuf>,
     /// The Rerun recording, when written.
     pub rerun_recording: Option<PathBuf>,
+    /// The rig curve against its baseline recording, when asked for.
+    pub baseline: Option<NamedComparison>,
+}
+
+impl PullResult {
+    /// The rig agrees with the static model, and with its baseline when there is one.
+    pub fn agrees(&self) -> bool {
+        self.comparison.pass && self.baseline.as_ref().is_none_or(|b| b.pass())
+    }
 }
 
 /// A whole pull test.
@@ -139,6 +159,9 @@ pub enum PullError {
     /// A recording could not be written.
     #[error(transparent)]
     Record(#[from] RecordError),
+    /// A baseline recording could not be read.
+    #[error("baseline: {0}")]
+    Baseline(#[from] CurveError),
 }
 
 /// The pull test of one scenario: the static model and grasp it compares with, and the request.
@@ -238,7 +261,9 @@ impl<'a> PullTest<'a> {
                 .find(|p| p.format == f)
                 .map(|p| p.path.clone())
         };
+        let baseline = self.baseline(angle_deg, &rig)?;
         Ok(PullResult {
+            baseline,
             angle_deg,
             equilibrium_deviation_m: (rig.equilibrium - self.grasp.state.position).norm(),
             recording: path_of(Format::Mcap),
@@ -247,6 +272,30 @@ impl<'a> PullTest<'a> {
             static_curve,
             comparison,
         })
+    }
+
+    /// The rig's load cell against the baseline recording of the same direction, if asked.
+    fn baseline(&self, angle_deg: f64, rig: &RigRun) -> Result<Option<NamedComparison>, PullError> {
+        let Some(dir) = &self.request.baseline else {
+            return Ok(None);
+        };
+        let name = format!("{}.mcap", self.scenario.curve_stem(angle_deg));
+        let path = dir.join(&name);
+        let outcome = if path.is_file() {
+            let reference = read_curve(&path.display().to_string())?;
+            let c = compare(
+                &reference,
+                &Curve::from(rig),
+                &self.request.baseline_tolerances,
+            );
+            PairOutcome::Compared(Box::new(c))
+        } else {
+            PairOutcome::MissingInReference
+        };
+        Ok(Some(NamedComparison {
+            name: path.display().to_string(),
+            outcome,
+        }))
     }
 
     /// The recorders the request asks for, started.
@@ -338,6 +387,10 @@ impl<'a> PullTest<'a> {
     ) -> Outcome {
         let m = &mut outcome.metadata;
         m.insert("rig_end".into(), rig.end_reason());
+        m.insert(
+            QUASI_STATIC_END_KEY.into(),
+            format!("{}", rig.quasi_static_end_m() * 1e3),
+        );
         m.insert("rig_f_h_n".into(), format!("{}", rig.f_h_n));
         m.insert(
             "static_f_h_refined_n".into(),
@@ -381,8 +434,9 @@ pub fn run_pull_test(s: &Scenario, req: &PullRequest) -> Result<PullReport, Pull
 }
 
 impl PullReport {
-    /// Whether every run's curve agrees with the static model within the tolerances.
+    /// Whether every run's curve agrees with the static model within the tolerances (and with
+    /// its baseline, when asked for).
     pub fn all_agree(&self) -> bool {
-        self.runs.iter().all(|r| r.comparison.pass)
+        self.runs.iter().all(PullResult::agrees)
     }
 }

@@ -95,12 +95,19 @@ fn the_work_field_shows_the_models_grasp_and_pinch() {
         assert!((d.grasp_mm.1 - g.state.position.y * 1e3).abs() < 1e-9);
         let (px, py) = d.saddle_mm.unwrap();
         assert!((py - pinch.position.y * 1e3).abs() < 1e-9 && px.abs() < 1e-9);
-        // The trajectories drawn are the hold curves' own object paths.
-        assert_eq!(d.trajectories.len(), d.curves.len());
-        for ((_, path), c) in d.trajectories.iter().zip(&d.curves) {
-            assert_eq!(path.len(), c.points.len());
+        // The trajectories drawn start at the grasp and move by u along each pull direction.
+        assert_eq!(d.trajectories.len(), s.pull.directions_deg.len());
+        for ((_, path), (c, deg)) in d
+            .trajectories
+            .iter()
+            .zip(d.curves.iter().zip(&s.pull.directions_deg))
+        {
+            let (gx, gy) = (g.state.position.x * 1e3, g.state.position.y * 1e3);
+            assert!((path[0].0 - gx).abs() < 1e-9 && (path[0].1 - gy).abs() < 1e-9);
+            let (sin, cos) = deg.to_radians().sin_cos();
             for (q, p) in path.iter().zip(&c.points) {
-                assert_eq!(*q, (p.state.position.x * 1e3, p.state.position.y * 1e3));
+                let along = (q.0 - gx) * cos + (q.1 - gy) * sin;
+                assert!((along - p.u_m * 1e3).abs() < 1e-6, "{file} W = {deg}°");
             }
         }
         // The work is zero at the grasp and positive around it (Eq. 12: moving it costs work).

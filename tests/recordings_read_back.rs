@@ -88,18 +88,17 @@ fn a_recording_has_every_channel_schema_and_message() {
     }
     assert!((last["u_mm"].as_f64().unwrap() - 1.76 * last["t_s"].as_f64().unwrap()).abs() < 0.02);
     assert_eq!(*t, (last["t_s"].as_f64().unwrap() * 1e9).round() as u64);
-    // The kinematic carriage tracks the commanded travel exactly: 1.76 mm/s along W = 90°.
+    // The prismatic joint holds the object on the carriage along W = 90° (y) while the fingers
+    // pull it back, and leaves it free across W (x): the object's y stays the carriage's.
     let car = &rec.topics[CARRIAGE];
+    let num = |m: &Value, k: &str| m[k].as_f64().unwrap();
+    for (_, m) in car {
+        let lag = num(m, "object_y_mm") - num(m, "carriage_y_mm");
+        assert!(lag.abs() < 0.01, "object {lag} mm off the carriage along W");
+    }
     let (a, b) = (&car[0].1, &car[car.len() - 1].1);
-    let dt = b["t_s"].as_f64().unwrap() - a["t_s"].as_f64().unwrap();
-    let dy = b["carriage_y_mm"].as_f64().unwrap() - a["carriage_y_mm"].as_f64().unwrap();
-    assert!(
-        (dy - 1.76 * dt).abs() < 0.02,
-        "carriage moved {dy} mm in {dt} s"
-    );
-    assert!(
-        (b["carriage_x_mm"].as_f64().unwrap() - a["carriage_x_mm"].as_f64().unwrap()).abs() < 1e-6
-    );
+    let travel = num(b, "carriage_y_mm") - num(a, "carriage_y_mm");
+    assert!(travel > 5.0, "the carriage pulled only {travel} mm");
     let md = &rec.metadata;
     assert_eq!(md["complete"], "true");
     assert_eq!(md["scenario"], "two_phalanx");

@@ -50,7 +50,8 @@ fn check(a: &StaticAnalysis, t: &Table3) {
     let hold = a.hold.as_ref().expect("hold curves");
     for (c, f) in hold.curves.iter().zip(t.f_h) {
         assert!(
-            (c.f_h_sampled_n - f).abs() <= 0.01,
+            // The paper prints two decimals: the value rounds to it (±0.005).
+            (c.f_h_sampled_n - f).abs() <= 0.005,
             "F_h at {:.0}°: {:.4} N, paper {f} N",
             c.angle_rad.to_degrees(),
             c.f_h_sampled_n
@@ -60,7 +61,7 @@ fn check(a: &StaticAnalysis, t: &Table3) {
         assert!(c.f_h_refined_n - c.f_h_sampled_n < 0.05);
     }
     assert!(
-        (hold.q_hold - t.q_hold).abs() <= 0.01,
+        (hold.q_hold - t.q_hold).abs() <= 0.005,
         "Q_hold {:.4}, paper {}",
         hold.q_hold,
         t.q_hold

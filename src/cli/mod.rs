@@ -99,6 +99,13 @@ pub struct TolArgs {
     /// RMS difference tolerance, relative to the reference peak.
     #[arg(long, default_value_t = 0.01)]
     rms_rel: f64,
+    /// End position tolerance (mm).
+    #[arg(long, default_value_t = 2.0)]
+    end_mm: f64,
+    /// End position tolerance between end reasons that differ by design, e.g. the static fold
+    /// and the rig's snap (mm).
+    #[arg(long, default_value_t = 3.0)]
+    paired_end_mm: f64,
 }
 
 impl From<&TolArgs> for Tolerances {
@@ -108,6 +115,8 @@ impl From<&TolArgs> for Tolerances {
             kink_m: t.kink_mm * 1e-3,
             zero_m: t.zero_mm * 1e-3,
             rms_rel: t.rms_rel,
+            end_m: t.end_mm * 1e-3,
+            paired_end_m: t.paired_end_mm * 1e-3,
         }
     }
 }

@@ -4,6 +4,9 @@ use super::{check_directions, load, TolArgs};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use handrig::progress::SharedProgress;
+use handrig::pulltest::PullReport;
+use handrig::record::{NamedComparison, PairOutcome};
+use handrig::report::junit_xml;
 use handrig::{run_pull_test, ContactModel, PullError, PullRequest, RerunOutput, RigError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -38,6 +41,13 @@ pub struct PullArgs {
     /// Print one JSON object instead of the table.
     #[arg(long)]
     json: bool,
+    /// Compare each rig curve with the recording of the same scenario and direction in this
+    /// folder (tolerances: rig against rig, tight).
+    #[arg(long)]
+    baseline: Option<PathBuf>,
+    /// Write a JUnit XML report: one test case per direction and check.
+    #[arg(long)]
+    junit: Option<PathBuf>,
     #[command(flatten)]
     tol: TolArgs,
 }
@@ -56,6 +66,7 @@ impl From<&PullArgs> for PullRequest {
             out_dir: (!a.no_record).then(|| a.out.clone()),
             force: a.force,
             tolerances: (&a.tol).into(),
+            baseline: a.baseline.clone(),
             rerun,
             ..PullRequest::default()
         }
@@ -92,10 +103,34 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
         }
         Err(e) => return Err(e.into()),
     };
+    if let Some(path) = &a.junit {
+        let xml = junit_xml(
+            &format!("handrig pull {}", report.scenario.name),
+            &junit_cases(&report),
+        );
+        std::fs::write(path, xml).with_context(|| format!("writing {}", path.display()))?;
+    }
     if a.json {
         println!("{}", serde_json::to_string(&report.to_json())?);
     } else {
         print!("{}", report.to_table());
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(if report.all_agree() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+/// The JUnit test cases of a pull test: each direction's rig against static, and its baseline.
+fn junit_cases(report: &PullReport) -> Vec<NamedComparison> {
+    let mut out = Vec::new();
+    for r in &report.runs {
+        out.push(NamedComparison {
+            name: format!("{} rig vs static", report.scenario.curve_stem(r.angle_deg)),
+            outcome: PairOutcome::Compared(Box::new(r.comparison.clone())),
+        });
+        out.extend(r.baseline.clone());
+    }
+    out
 }

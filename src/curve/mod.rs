@@ -7,7 +7,7 @@
 mod compare;
 mod shape;
 
-pub use compare::{compare, Check, Comparison, Tolerances};
+pub use compare::{compare, Check, Comparison, Feature, Tolerances, PAIRED_ENDS};
 pub use shape::{Shape, KINK_MERGE_M, ZERO_BAND_N};
 
 use crate::math::interpolate;

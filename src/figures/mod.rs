@@ -6,6 +6,7 @@
 //! The font (DejaVu Sans, Bitstream Vera licence, `DejaVuSans-LICENSE.txt`) is built in so that
 //! PNG text renders on a bare machine.
 
+use crate::curve::{Comparison, Curve, Feature};
 use crate::statics::field::{Grid, WorkField, NO_CONTACTS};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
@@ -488,4 +489,56 @@ pub fn write_figures(d: &FigureData, out: &Path) -> Result<Vec<PathBuf>, FigureE
     files.extend(render(out, &format!("{s}-fig9"), d, &Kind::Fig9)?);
     files.extend(render(out, &format!("{s}-fh-vs-w"), d, &Kind::FhVsW)?);
     Ok(files)
+}
+
+/// Draw a comparison as PNG (or SVG, by the extension of `path`): both curves, F against u, with
+/// each failed check marked at the position it is about and labelled.
+pub fn write_comparison_plot(
+    reference: &Curve,
+    test: &Curve,
+    c: &Comparison,
+    path: &Path,
+) -> Result<(), FigureError> {
+    register_font();
+    let series = |k: &Curve, name: &str| -> Series {
+        let pts = k.points.iter().map(|p| (p.u_m * 1e3, p.force_n)).collect();
+        (format!("{name}: {}", k.source), pts)
+    };
+    let lines = [series(reference, "reference"), series(test, "test")];
+    let at = |u_mm: f64| {
+        test.force_at(u_mm * 1e-3)
+            .or_else(|| reference.force_at(u_mm * 1e-3))
+            .unwrap_or(0.0)
+    };
+    let markers: Vec<(f64, f64, String)> = c
+        .checks
+        .iter()
+        .filter(|k| !k.pass)
+        .map(|k| {
+            let u = match k.feature {
+                Feature::PeakForce => Some(c.test.peak_u_m * 1e3),
+                Feature::Rms | Feature::EndReason => None,
+                _ => k.test.or(k.reference),
+            };
+            let u = u.unwrap_or(c.reference.end_u_m * 1e3);
+            (u, at(u), format!(" FAIL {}", k.what))
+        })
+        .collect();
+    let title = if c.pass {
+        "curves agree".to_string()
+    } else {
+        format!("curves differ: {} failed checks", markers.len())
+    };
+    let (x, y) = ("displacement u (mm)", "force F (N)");
+    let drawn = if path.extension().is_some_and(|e| e == "svg") {
+        let root = SVGBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+        line_chart(&root, &title, x, y, &lines, &markers)
+    } else {
+        let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
+        line_chart(&root, &title, x, y, &lines, &markers)
+    };
+    drawn.map_err(|what| FigureError::Draw {
+        path: path.to_path_buf(),
+        what,
+    })
 }

@@ -1,5 +1,6 @@
-//! Curves read from files: a recording's load cell (`X.mcap`), the static curve stored in a
-//! recording (`X.mcap#static`), or a CSV file (`u_mm` and `force_n` or `force_u_n`, an optional
+//! Curves read from files: a recording's load cell up to the end of the quasi-static pull
+//! (`X.mcap`: the snap or the release, as `handrig pull` compares it), the static curve stored in
+//! a recording (`X.mcap#static`), or a CSV file (`u_mm` and `force_n` or `force_u_n`, an optional
 //! `contacts` column). Millimetres in the files, metres in the [`Curve`].
 
 use super::mcap::{read_recording, Recording, CONTACTS, LOAD_CELL, STATIC_CURVE};
@@ -7,6 +8,10 @@ use super::RecordError;
 use crate::curve::{Curve, CurvePoint};
 use crate::model::Contacts;
 use std::path::Path;
+
+/// The recording metadata key of the load cell's quasi-static end (mm): the rig's curve is
+/// compared up to there.
+pub const QUASI_STATIC_END_KEY: &str = "rig_quasi_static_end_mm";
 
 /// Why a curve could not be read.
 #[derive(Debug, thiserror::Error)]
@@ -36,11 +41,20 @@ pub fn read_curve(spec: &str) -> Result<Curve, CurveError> {
     };
     if path.ends_with(".mcap") {
         let rec = read_recording(Path::new(path))?;
-        let (points, topic, end_key) = if part == "static" {
+        let (mut points, topic, end_key) = if part == "static" {
             (static_points(&rec, path)?, STATIC_CURVE, "static_end")
         } else {
             (load_cell_points(&rec, path)?, LOAD_CELL, "rig_end")
         };
+        let quasi_static_end_m = rec
+            .metadata
+            .get(QUASI_STATIC_END_KEY)
+            .filter(|_| part != "static")
+            .and_then(|v| v.parse::<f64>().ok())
+            .map(|mm| mm * 1e-3);
+        if let Some(end) = quasi_static_end_m {
+            points.retain(|p| p.u_m <= end + 1e-12);
+        }
         if points.is_empty() {
             return Err(err(format!("no {topic} messages")));
         }
@@ -106,45 +120,40 @@ fn load_cell_points(rec: &Recording, path: &str) -> Result<Vec<CurvePoint>, Curv
 }
 
 /// A curve from CSV text whose displacement column (mm) is `x_column` (e.g. `u_mm`, or `y_mm`
-/// for a measured curve against the object position); `source` names it in errors.
+/// for a measured curve against the object position); `source` names it in errors. Read by the
+/// `csv` crate: quoted fields, a byte-order mark, CRLF line ends and `#` comment lines work.
 pub fn read_curve_csv(text: &str, source: &str, x_column: &str) -> Result<Curve, CurveError> {
     let err = |what: String| CurveError::Read {
         path: source.to_string(),
         what,
     };
-    let mut lines = text
-        .lines()
-        .enumerate()
-        .filter(|(_, l)| !l.trim().is_empty() && !l.starts_with('#'));
-    let (_, header) = lines.next().ok_or_else(|| err("empty file".into()))?;
-    let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    let find = |names: &[&str]| cols.iter().position(|c| names.contains(c));
+    let mut reader = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.trim_start_matches('\u{feff}').as_bytes());
+    let cols: Vec<String> = reader
+        .headers()
+        .map_err(|e| err(format!("header: {e}")))?
+        .iter()
+        .map(str::to_string)
+        .collect();
+    if cols.iter().all(|c| c.is_empty()) {
+        return Err(err("empty file".into()));
+    }
+    let find = |names: &[&str]| cols.iter().position(|c| names.contains(&c.as_str()));
     let iu = find(&[x_column]).ok_or_else(|| err(format!("no `{x_column}` column")))?;
     let iforce = find(&["force_n", "force_u_n"])
         .ok_or_else(|| err("no `force_n` (or `force_u_n`) column".into()))?;
     let ic = find(&["contacts"]);
     let mut points = Vec::new();
-    for (ln, line) in lines {
-        let f: Vec<&str> = line.split(',').map(str::trim).collect();
-        let num = |i: usize, name: &str| -> Result<f64, CurveError> {
-            f.get(i)
-                .and_then(|s| s.parse::<f64>().ok())
-                .filter(|x| x.is_finite())
-                .ok_or_else(|| err(format!("line {}: `{name}` is not a finite number", ln + 1)))
-        };
-        let contacts = match ic.and_then(|i| f.get(i)) {
-            Some(label) => Some(
-                label
-                    .parse::<Contacts>()
-                    .map_err(|e| err(format!("line {}: `contacts`: {e}", ln + 1)))?,
-            ),
-            None => None,
-        };
-        points.push(CurvePoint {
-            u_m: num(iu, x_column)? * 1e-3,
-            force_n: num(iforce, cols[iforce])?,
-            contacts,
-        });
+    for record in reader.records() {
+        let record = record.map_err(|e| err(located(&e)))?;
+        if record.iter().all(str::is_empty) {
+            continue;
+        }
+        let line = record.position().map_or(0, |p| p.line());
+        points.push(csv_point(&record, line, (iu, iforce, ic), &cols, &err)?);
     }
     if points.len() < 2 {
         return Err(err("fewer than two points".into()));
@@ -157,4 +166,68 @@ pub fn read_curve_csv(text: &str, source: &str, x_column: &str) -> Result<Curve,
         points,
         end_reason: None,
     })
+}
+
+/// A CSV error with its line.
+fn located(e: &csv::Error) -> String {
+    match e.position() {
+        Some(p) => format!("line {}: {e}", p.line()),
+        None => e.to_string(),
+    }
+}
+
+/// One CSV record as a curve point: the displacement (mm) and force columns, and the contacts
+/// column when there is one.
+fn csv_point(
+    record: &csv::StringRecord,
+    line: u64,
+    (iu, iforce, ic): (usize, usize, Option<usize>),
+    cols: &[String],
+    err: &dyn Fn(String) -> CurveError,
+) -> Result<CurvePoint, CurveError> {
+    let num = |i: usize| -> Result<f64, CurveError> {
+        record
+            .get(i)
+            .and_then(|s| s.parse::<f64>().ok())
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| err(format!("line {line}: `{}` is not a finite number", cols[i])))
+    };
+    let contacts = match ic.and_then(|i| record.get(i)) {
+        Some(label) => Some(
+            label
+                .parse::<Contacts>()
+                .map_err(|e| err(format!("line {line}: `contacts`: {e}")))?,
+        ),
+        None => None,
+    };
+    Ok(CurvePoint {
+        u_m: num(iu)? * 1e-3,
+        force_n: num(iforce)?,
+        contacts,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoted_fields_a_bom_and_crlf_are_read() {
+        let text = "\u{feff}u_mm,force_n,contacts\r\n# a comment\r\n0,1,\"L12/R12\"\r\n1.5,\"2\",L2/R2\r\n";
+        let c = read_curve_csv(text, "x.csv", "u_mm").unwrap();
+        assert_eq!(c.points.len(), 2);
+        assert_eq!(c.points[1].u_m, 1.5e-3);
+        assert_eq!(c.points[1].force_n, 2.0);
+        assert_eq!(c.points[0].contacts.unwrap().to_string(), "L12/R12");
+    }
+
+    #[test]
+    fn bad_csv_is_located() {
+        let e = read_curve_csv("u_mm,force_n\n0,1\n1,abc\n", "x.csv", "u_mm").unwrap_err();
+        assert!(e.to_string().contains("x.csv: line 3: `force_n`"), "{e}");
+        let e = read_curve_csv("u_mm,force_n\n0,1\n2,1\n1,1\n", "x.csv", "u_mm").unwrap_err();
+        assert!(e.to_string().contains("must not decrease"), "{e}");
+        let e = read_curve_csv("u_mm,force_n\n0,1\n1,1,L9/R9x\n", "x.csv", "u_mm");
+        assert!(e.is_ok(), "a column past the header's is ignored: {e:?}");
+    }
 }

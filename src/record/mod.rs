@@ -5,12 +5,14 @@
 //! and appears under its final name only when it is complete (or, after a failure, finished and
 //! marked incomplete); an existing recording is never overwritten unless asked to.
 
+pub mod baseline;
 mod curves;
 pub mod mcap;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 
-pub use curves::{read_curve, read_curve_csv, CurveError};
+pub use baseline::{compare_dirs, NamedComparison, PairOutcome};
+pub use curves::{read_curve, read_curve_csv, CurveError, QUASI_STATIC_END_KEY};
 
 use crate::model::ContactEvent;
 use crate::rig::{RigSample, SampleSink};

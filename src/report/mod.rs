@@ -1,9 +1,13 @@
 //! What people and programs read: the static analysis as the paper's Table 3, JSON and CSV
-//! ([`statics`]), and the pull test beside the static model, as a table and JSON ([`pull`]).
+//! ([`statics`]), the pull test beside the static model, as a table and JSON ([`pull`]), and
+//! curve comparisons as JUnit XML for CI ([`junit`]).
 //! The paper's units (mm, N, degrees) are used here and only here.
 
+pub mod junit;
 pub mod pull;
 pub mod statics;
+
+pub use junit::junit_xml;
 
 /// Metres to millimetres, for output.
 pub(crate) fn mm(x: f64) -> f64 {

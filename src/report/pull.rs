@@ -3,6 +3,7 @@
 
 use super::mm;
 use crate::pulltest::PullReport;
+use crate::record::{NamedComparison, PairOutcome};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
@@ -43,8 +44,10 @@ impl PullReport {
                         "rms_rel": c.rms_rel,
                         "equilibrium_mm": mm(r.equilibrium_deviation_m),
                         "curves_agree": c.pass,
+                        "agree": r.agrees(),
                         "checks": c.checks,
                     },
+                    "baseline": r.baseline.as_ref().map(baseline_json),
                     "recording": r.recording.as_ref().map(|p| p.display().to_string()),
                     "rerun_recording": r.rerun_recording.as_ref().map(|p| p.display().to_string()),
                     "timing": {
@@ -112,10 +115,11 @@ impl PullReport {
                 mm(r.static_curve.u_end_m),
                 100.0 * c.peak_rel,
                 100.0 * c.rms_rel,
-                if c.pass { "yes" } else { "NO" },
+                if r.agrees() { "yes" } else { "NO" },
                 r.rig.wall_s
             );
         }
+        s.push_str(&self.failures());
         for r in &self.runs {
             if let Some(p) = &r.recording {
                 let _ = writeln!(s, "recording: {}", p.display());
@@ -130,5 +134,61 @@ impl PullReport {
             }
         }
         s
+    }
+
+    /// One line per failed check of every direction (against the static model and the
+    /// baseline), and each baseline's verdict.
+    pub fn failures(&self) -> String {
+        let mut s = String::new();
+        for r in &self.runs {
+            for c in r.comparison.checks.iter().filter(|c| !c.pass) {
+                let _ = writeln!(s, "W = {:.1}°: check failed: {}", r.angle_deg, failure(c));
+            }
+            let Some(b) = &r.baseline else { continue };
+            match &b.outcome {
+                PairOutcome::Compared(cmp) => {
+                    let verdict = if cmp.pass { "agrees" } else { "differs" };
+                    let _ = writeln!(s, "W = {:.1}°: baseline {}: {verdict}", r.angle_deg, b.name);
+                    for c in cmp.checks.iter().filter(|c| !c.pass) {
+                        let _ = writeln!(
+                            s,
+                            "W = {:.1}°: baseline check failed: {}",
+                            r.angle_deg,
+                            failure(c)
+                        );
+                    }
+                }
+                _ => {
+                    let _ = writeln!(s, "W = {:.1}°: baseline {} is missing", r.angle_deg, b.name);
+                }
+            }
+        }
+        s
+    }
+}
+
+/// A failed check in one line: what, the values and the tolerance.
+pub fn failure(c: &crate::curve::Check) -> String {
+    let v = |x: Option<f64>| x.map_or("-".to_string(), |v| format!("{v:.4}"));
+    if c.reference.is_none() && c.test.is_none() && c.difference.is_none() {
+        return c.what.clone();
+    }
+    format!(
+        "{}: reference {}, test {}, difference {} (tolerance {})",
+        c.what,
+        v(c.reference),
+        v(c.test),
+        v(c.difference),
+        c.tolerance
+    )
+}
+
+/// `{file, agree, missing, checks}` of a baseline comparison.
+fn baseline_json(b: &NamedComparison) -> Value {
+    match &b.outcome {
+        PairOutcome::Compared(c) => {
+            json!({"file": b.name, "agree": c.pass, "missing": false, "checks": c.checks})
+        }
+        _ => json!({"file": b.name, "agree": false, "missing": true, "checks": []}),
     }
 }
