@@ -6,7 +6,7 @@
 
 use super::finger::Policy;
 use super::{HandState, StaticModel};
-use crate::math::{brent, Vec2};
+use crate::math::{brent, golden_max, Vec2};
 use crate::model::Hand;
 use nalgebra::Matrix2;
 
@@ -110,6 +110,7 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
     let step = (model.hand().finger_length_m() / 80.0).max((top - palm) / 1e4);
     let count = ((top - palm) / step).ceil() as usize;
     let mut prev: Option<HandState> = seed.copied();
+    let mut prev2: Option<HandState> = None;
     let mut first_unstable: Option<f64> = None;
     for i in 0..=count {
         let y = (palm + step * i as f64).min(top);
@@ -121,6 +122,11 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
             (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y <= 0.0 => {
                 free_grasp(model, &p, &s, top)
             }
+            // F_c,y dips towards zero between samples without changing sign: near the largest
+            // graspable radius the stable and the unstable equilibrium lie within one step.
+            (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y > p.force.y => prev2
+                .filter(|q| q.force.y > p.force.y)
+                .and_then(|q| dip_grasp(model, &q, &p, &s, top)),
             _ => None,
         };
         match found {
@@ -130,6 +136,7 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
             }
             None => {}
         }
+        prev2 = prev.filter(|_| i > 0);
         prev = cur;
     }
     Err(match first_unstable {
@@ -138,6 +145,25 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         },
         None => NoGrasp::NoEquilibrium,
     })
+}
+
+/// A local minimum of F_c,y > 0 at the sample `p` between `q` and `s`: the minimum refined by
+/// golden section; where it reaches F_c,y ≤ 0 the axis crosses zero twice between the samples,
+/// and the lower crossing is the free equilibrium of [`free_grasp`].
+fn dip_grasp(
+    model: &StaticModel,
+    q: &HandState,
+    p: &HandState,
+    s: &HandState,
+    top: f64,
+) -> Option<Result<Grasp, f64>> {
+    let solve = |yy: f64| model.solve(Vec2::new(0.0, yy), Some(p), Policy::MostClosed);
+    let minus_fy = |yy: f64| solve(yy).ok().map(|st| -st.force.y);
+    let (y_min, neg) = golden_max(minus_fy, q.position.y, s.position.y, 1e-9 * top)?;
+    if -neg > 0.0 {
+        return None;
+    }
+    free_grasp(model, q, &solve(y_min).ok()?, top)
 }
 
 /// The object on the palm, pressed into it (Eq. 16): a grasp when it is stable along the palm,
