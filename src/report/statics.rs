@@ -81,6 +81,10 @@ impl StaticAnalysis {
                         "f_h_refined_n": w.f_h_refined_n,
                         "q_hold": w.q_hold,
                         "grid": w.grid.iter().map(|(a, f)| json!([tidy(a.to_degrees()), f])).collect::<Vec<_>>(),
+                        "infimum_f_h_n": w.infimum_n,
+                        "q_hold_infimum": w.q_hold_infimum,
+                        "at_boundary": w.at_boundary,
+                        "limit": w.boundary.as_ref().map(limit_json),
                     });
                 }
                 v
@@ -155,14 +159,31 @@ impl StaticAnalysis {
                     );
                 }
             }
-            if let Some(w) = &self.weakest {
+            s.push_str(&self.weakest_lines());
+        }
+        s
+    }
+
+    /// The weakest direction on the grid, and the infimum when it is a limit at the boundary.
+    fn weakest_lines(&self) -> String {
+        let mut s = String::new();
+        if let Some(w) = &self.weakest {
+            let _ = writeln!(
+                s,
+                "weakest direction   W = {:.2}°: F_h = {:.3} N, Q_hold = {:.3}",
+                w.angle_rad.to_degrees(),
+                w.f_h_refined_n,
+                w.q_hold
+            );
+            if let Some(b) = w.boundary.as_ref().filter(|_| w.at_boundary) {
                 let _ = writeln!(
-                    s,
-                    "weakest direction   W = {:.2}°: F_h = {:.3} N, Q_hold = {:.3}",
-                    w.angle_rad.to_degrees(),
-                    w.f_h_refined_n,
-                    w.q_hold
-                );
+                s,
+                "infimum             W → {:.0}°: F_h = {:.4} N, Q_hold = {:.3} (pulled along the palm; F_h falls monotonically towards it, peak at {})",
+                b.angle_rad.to_degrees(),
+                b.f_h_refined_n,
+                w.q_hold_infimum,
+                b.peak_contacts
+            );
             }
         }
         s
@@ -219,4 +240,16 @@ impl StaticAnalysis {
         }
         Ok(out)
     }
+}
+
+/// The limit of F_h at a boundary of (0°, 180°): its value, the approach to it, and the
+/// configuration where the boundary curve peaks.
+fn limit_json(b: &crate::statics::BoundaryLimit) -> Value {
+    json!({
+        "angle_deg": tidy(b.angle_rad.to_degrees()),
+        "f_h_refined_n": b.f_h_refined_n,
+        "approach": b.approach.iter().map(|(a, f)| json!([a.to_degrees(), f])).collect::<Vec<_>>(),
+        "monotone": b.monotone,
+        "peak": {"contacts": b.peak_contacts, "x_mm": mm(b.peak_position_m.x), "y_mm": mm(b.peak_position_m.y)},
+    })
 }

@@ -23,8 +23,8 @@ pub use analysis::{analyse, StaticAnalysis, StaticRequest};
 pub use finger::{FingerConfig, FingerSolver, NoFingerEquilibrium, Policy};
 pub use grasp::{find_grasp, radius_search, Grasp, GraspOutcome, NoGrasp, RadiusSearch};
 pub use hold::{
-    hold_curve, hold_summary, weakest_direction, weakest_grid_rad, CurveEnd, HoldCurve,
-    HoldOptions, HoldPoint, HoldSummary, PointKind, WeakestDirection,
+    hold_curve, hold_summary, weakest_direction, weakest_grid_rad, BoundaryLimit, CurveEnd,
+    HoldCurve, HoldOptions, HoldPoint, HoldSummary, PointKind, WeakestDirection,
 };
 
 use crate::math::Vec2;

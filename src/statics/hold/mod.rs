@@ -12,7 +12,7 @@ mod summary;
 mod track;
 
 pub use summary::{
-    hold_summary, weakest_direction, weakest_grid_rad, HoldSummary, WeakestDirection,
+    hold_summary, weakest_direction, weakest_grid_rad, BoundaryLimit, HoldSummary, WeakestDirection,
 };
 
 use super::grasp::Grasp;

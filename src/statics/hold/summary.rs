@@ -1,8 +1,8 @@
 //! F_h over a set of directions and Q_hold (Eq. 2), and the weakest pull direction.
 
 use super::{hold_curve, HoldCurve, HoldOptions};
-use crate::math::golden_max;
-use crate::model::AnalysisSpec;
+use crate::math::{golden_max, Vec2};
+use crate::model::{AnalysisSpec, Contacts};
 use crate::progress::Progress;
 use crate::statics::grasp::Grasp;
 use crate::statics::StaticModel;
@@ -59,6 +59,64 @@ pub struct WeakestDirection {
     pub q_hold: f64,
     /// (W, refined F_h) on the search grid.
     pub grid: Vec<(f64, f64)>,
+    /// The infimum of F_h over the open interval (0°, 180°) (N): the refined minimum, or the
+    /// limit at a boundary when F_h keeps falling towards it.
+    pub infimum_n: f64,
+    /// The infimum / (T_a / L): Q_hold over every direction.
+    pub q_hold_infimum: f64,
+    /// The infimum is a limit at the boundary (W → 0⁺ or W → 180°⁻), not attained inside.
+    pub at_boundary: bool,
+    /// The limit at the boundary next to the grid's minimum, when the minimum is the grid's
+    /// first or last point.
+    pub boundary: Option<BoundaryLimit>,
+}
+
+/// F_h as W approaches a boundary of (0, π): the curve pulled exactly along the palm, and F_h on
+/// the way there.
+#[derive(Clone, Debug)]
+pub struct BoundaryLimit {
+    /// The boundary, 0 or π (rad).
+    pub angle_rad: f64,
+    /// The refined F_h of the curve pulled along the palm (N).
+    pub f_h_refined_n: f64,
+    /// (W, refined F_h) at the grid's end point and at 1/10, 1/100 and 1/1000 of its distance
+    /// to the boundary.
+    pub approach: Vec<(f64, f64)>,
+    /// F_h falls monotonically along `approach` towards the boundary's value.
+    pub monotone: bool,
+    /// The touching contacts where the boundary curve peaks.
+    pub peak_contacts: Contacts,
+    /// The object centre there (m).
+    pub peak_position_m: Vec2,
+}
+
+/// The limit at the boundary `edge` (0 or π) from the grid's end point `w_end`.
+fn boundary_limit(
+    f_h: &(dyn Fn(f64) -> HoldCurve + Sync),
+    edge: f64,
+    w_end: (f64, f64),
+) -> BoundaryLimit {
+    let mut approach = vec![w_end];
+    for k in [10.0, 100.0, 1000.0] {
+        let w = edge + (w_end.0 - edge) / k;
+        approach.push((w, f_h(w).f_h_refined_n));
+    }
+    let c = f_h(edge);
+    let monotone = approach.windows(2).all(|p| p[1].1 <= p[0].1 + 1e-12)
+        && c.f_h_refined_n <= approach.last().map_or(f64::INFINITY, |p| p.1) + 1e-12;
+    let peak = c
+        .points
+        .iter()
+        .max_by(|a, b| a.force_n.total_cmp(&b.force_n))
+        .copied();
+    BoundaryLimit {
+        angle_rad: edge,
+        f_h_refined_n: c.f_h_refined_n,
+        approach,
+        monotone,
+        peak_contacts: peak.map(|p| p.contacts()).unwrap_or_default(),
+        peak_position_m: peak.map_or(Vec2::zeros(), |p| p.state.position),
+    }
 }
 
 /// Search W over `grid_rad` for the smallest refined F_h, then refine the angle by golden
@@ -95,6 +153,13 @@ pub fn weakest_direction(
         w_min
     };
     let (mut w_best, mut f_best) = (w_min, f_min);
+    let curve = |w: f64| hold_curve(model, grasp, w, opts);
+    let edge = match i_min {
+        0 => Some(0.0),
+        i if i + 1 == grid.len() => Some(std::f64::consts::PI),
+        _ => None,
+    };
+    let boundary = edge.map(|e| boundary_limit(&curve, e, (w_min, f_min)));
     if hi > lo {
         if let Some((w, negf)) = golden_max(|w| Some(-f_h(w)), lo, hi, angle_tol_rad) {
             if -negf < f_best {
@@ -103,11 +168,23 @@ pub fn weakest_direction(
             }
         }
     }
+    let scale = model.hand().force_scale_n();
+    let at_boundary = boundary
+        .as_ref()
+        .is_some_and(|b| b.monotone && b.f_h_refined_n < f_best);
+    let infimum_n = match &boundary {
+        Some(b) if at_boundary => b.f_h_refined_n,
+        _ => f_best,
+    };
     Some(WeakestDirection {
         angle_rad: w_best,
         f_h_refined_n: f_best,
-        q_hold: f_best / model.hand().force_scale_n(),
+        q_hold: f_best / scale,
         grid,
+        infimum_n,
+        q_hold_infimum: infimum_n / scale,
+        at_boundary,
+        boundary,
     })
 }
 
