@@ -68,6 +68,22 @@ fn benches(c: &mut Criterion) {
         g.bench_function(name, |b| b.iter(|| run_pull_test(&s, &req).unwrap()));
     }
     g.finish();
+    // What recording costs: the default pull without recording, with MCAP, with MCAP and .rrd.
+    let mut g = c.benchmark_group("recording_overhead_90deg_two_phalanx");
+    g.sample_size(10).measurement_time(Duration::from_secs(6));
+    let s = config(ContactModel::RollingDiscs, None, 4);
+    for (name, out_dir, rerun) in [
+        ("no_recording", None, RerunOutput::None),
+        ("mcap", Some(out.clone()), RerunOutput::None),
+        ("mcap_and_rrd", Some(out.clone()), RerunOutput::File),
+    ] {
+        let req = PullRequest {
+            rerun,
+            ..request(out_dir)
+        };
+        g.bench_function(name, |b| b.iter(|| run_pull_test(&s, &req).unwrap()));
+    }
+    g.finish();
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -18,6 +18,9 @@ use crate::math::Vec2;
 use crate::model::{ContactEvent, Hand, Side};
 use crate::rig::{RigSample, SampleSink};
 use crate::statics::HoldCurve;
+mod columns;
+
+use columns::Columns;
 use rerun::blueprint::{
     Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
 };
@@ -91,6 +94,7 @@ pub struct RrdScene<'a> {
 /// Writes one pull test to `<dir>/<stem>.rrd` through a temporary file, and optionally streams
 /// it live to a spawned viewer.
 pub struct RrdRecorder {
+    /// The file first, then a live viewer if spawned.
     streams: Vec<RecordingStream>,
     tmp: PathBuf,
     target: PathBuf,
@@ -99,6 +103,8 @@ pub struct RrdRecorder {
     radius_m: f64,
     angle_rad: f64,
     static_curve: Option<HoldCurve>,
+    /// The file's samples, sent as columns when it is finished.
+    columns: Columns,
 }
 
 impl RrdRecorder {
@@ -147,6 +153,7 @@ impl RrdRecorder {
             radius_m,
             angle_rad,
             static_curve: None,
+            columns: Columns::default(),
         };
         for rec in &r.streams {
             rec.set_log_time_enabled(false);
@@ -310,14 +317,17 @@ impl RrdRecorder {
         Ok(())
     }
 
-    fn log_sample(&self, s: &RigSample) -> rerun::RecordingStreamResult<()> {
+    /// The file keeps the sample as columns (sent at the end); a live viewer gets it now.
+    fn log_sample(&mut self, s: &RigSample) -> rerun::RecordingStreamResult<()> {
         let outlines = self.outlines(s);
-        for rec in &self.streams {
+        let static_f = self.static_curve.as_ref().and_then(|c| c.force_at(s.u_m));
+        for rec in &self.streams[1..] {
             rec.set_duration_secs("sim_time", s.t_s);
             rec.set_time_sequence("u_um", (s.u_m * 1e6).round() as i64);
             self.log_rig(rec, s, &outlines)?;
             self.log_plots(rec, s)?;
         }
+        self.columns.push(s, outlines, static_f);
         Ok(())
     }
 }
@@ -336,6 +346,13 @@ impl Recorder for RrdRecorder {
 
     /// `meta/status` says whether the recording is complete, and why.
     fn finish(self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError> {
+        let pull = [
+            (self.angle_rad.cos() * 25.0) as f32,
+            -(self.angle_rad.sin() * 25.0) as f32,
+        ];
+        self.columns
+            .send(&self.streams[0], (self.radius_m * 1e3) as f32, pull)
+            .map_err(|e| rr_err(&self.tmp, e))?;
         for rec in &self.streams {
             rec.log_static(
                 "meta/status",
