@@ -69,27 +69,42 @@ fn a_recording_agrees_with_its_static_curve_and_a_changed_curve_fails() {
     ]);
     assert_eq!(code, 0, "{out}");
 
-    // A measured curve with only u and F: kinks come from slope jumps.
-    let plain: String = std::iter::once("u_mm,force_n".to_string())
-        .chain(text.lines().skip(1).map(|l| {
-            let f: Vec<&str> = l.split(',').collect();
-            format!("{},{}", f[0], f[2])
-        }))
-        .collect::<Vec<_>>()
-        .join("\n");
+    // A measured curve with only u and F: kinks come from slope jumps and are paired with the
+    // reference's by position. The same curve stretched by 5 % along u (its end moves by 2.6 mm,
+    // its kinks by up to 2 mm) must fail, on its kinks and its end.
+    let plain = |stretch: f64| -> String {
+        std::iter::once("u_mm,force_n".to_string())
+            .chain(text.lines().skip(1).map(|l| {
+                let f: Vec<&str> = l.split(',').collect();
+                format!("{},{}", f[0].parse::<f64>().unwrap() * stretch, f[2])
+            }))
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
     let csv3 = d.join("plain.csv");
-    std::fs::write(&csv3, plain).unwrap();
+    std::fs::write(&csv3, plain(1.0)).unwrap();
+    let (code, out, _) = handrig(&["compare", csv.to_str().unwrap(), csv3.to_str().unwrap()]);
+    assert_eq!(code, 0, "{out}");
+    let csv4 = d.join("stretched.csv");
+    std::fs::write(&csv4, plain(1.05)).unwrap();
     let (code, out, _) = handrig(&[
         "compare",
-        csv.to_str().unwrap(),
         csv3.to_str().unwrap(),
+        csv4.to_str().unwrap(),
         "--json",
     ]);
+    assert_eq!(code, 1, "{out}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(code, 0, "{out}");
-    assert_eq!(
-        v["test"]["kinks"].as_array().unwrap().len(),
-        v["reference"]["kinks"].as_array().unwrap().len()
+    let failed: Vec<&str> = v["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["pass"] == false)
+        .filter_map(|c| c["feature"].as_str())
+        .collect();
+    assert!(
+        failed.contains(&"end") && failed.contains(&"kink"),
+        "{failed:?}"
     );
 }
 
