@@ -90,14 +90,8 @@ fn a_changed_rig_fails_against_its_baseline() {
     assert_eq!(code, 1, "{err}");
     let base = &v["runs"][0]["baseline"];
     assert_eq!(base["agree"], false);
-    let failed: Vec<&str> = base["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|c| c["pass"] == false)
-        .filter_map(|c| c["feature"].as_str())
-        .collect();
-    assert!(failed.contains(&"peak_force"), "{failed:?}");
+    let failed = common::failed_features(&base["checks"]);
+    assert!(failed.iter().any(|f| f == "peak_force"), "{failed:?}");
     // No baseline recording of this scenario at all: that fails too, and says so.
     let empty = fresh_dir("baseline-empty");
     let (code, v, _) = pull(

@@ -95,15 +95,9 @@ fn a_recording_agrees_with_its_static_curve_and_a_changed_curve_fails() {
     ]);
     assert_eq!(code, 1, "{out}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let failed: Vec<&str> = v["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|c| c["pass"] == false)
-        .filter_map(|c| c["feature"].as_str())
-        .collect();
+    let failed = common::failed_features(&v["checks"]);
     assert!(
-        failed.contains(&"end") && failed.contains(&"kink"),
+        failed.iter().any(|f| f == "end") && failed.iter().any(|f| f == "kink"),
         "{failed:?}"
     );
 }

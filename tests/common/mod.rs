@@ -59,3 +59,15 @@ pub fn short_scenario(dir: &Path, max_travel_mm: f64) -> PathBuf {
     );
     write_scenario(dir, "short", &text)
 }
+
+/// The features of the failed checks in a JSON list of checks (`handrig compare --json`'s
+/// `checks`, or a pull's `deviation.checks` and `baseline.checks`).
+pub fn failed_features(checks: &serde_json::Value) -> Vec<String> {
+    checks
+        .as_array()
+        .expect("a list of checks")
+        .iter()
+        .filter(|c| c["pass"] == false)
+        .filter_map(|c| c["feature"].as_str().map(str::to_string))
+        .collect()
+}
