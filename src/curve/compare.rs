@@ -349,8 +349,7 @@ fn kink_checks(checks: &mut Checks, a: &Shape, b: &Shape, window: f64, tol: &Tol
             ),
         }
     }
-    for (j, k) in kb.iter().enumerate().filter(|(j, _)| !used[*j]) {
-        let _ = j;
+    for (k, _) in kb.iter().zip(&used).filter(|(_, &u)| !u) {
         checks.push_mm(
             Feature::Kink,
             format!("extra kink {} (mm)", b.kink_label(k)),
