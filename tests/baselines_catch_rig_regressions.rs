@@ -123,3 +123,11 @@ fn pull_exits_1_when_the_rig_differs_from_the_static_model() {
         "{stdout}"
     );
 }
+
+#[test]
+fn two_empty_folders_are_an_error_not_agreement() {
+    let (a, b) = (fresh_dir("empty-a"), fresh_dir("empty-b"));
+    let (code, _, err) = handrig(&["compare", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no curves"), "{err}");
+}

@@ -6,7 +6,8 @@
 mod common;
 
 use handrig::record::mcap::{
-    read_recording, CARRIAGE, CONTACTS, EVENTS, JOINTS, LOAD_CELL, STATIC_CURVE,
+    read_recording, CARRIAGE, CONTACTS, EVENTS, JOINTS, LOAD_CELL, SCENARIO_ATTACHMENT,
+    STATIC_CURVE,
 };
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -103,6 +104,12 @@ fn a_recording_has_every_channel_schema_and_message() {
     assert_eq!(md["complete"], "true");
     assert_eq!(md["scenario"], "two_phalanx");
     assert!(md["scenario_text"].contains("max_travel_mm = 6.0"));
+    // The scenario file itself, as an attachment, byte for byte.
+    let attached = &rec.attachments[SCENARIO_ATTACHMENT];
+    assert_eq!(
+        attached.as_slice(),
+        std::fs::read(&scen).unwrap().as_slice()
+    );
     assert_eq!(md["handrig_version"], env!("CARGO_PKG_VERSION"));
     assert!(
         md["rapier_version"].starts_with("0.36"),

@@ -56,6 +56,13 @@ pub fn compare_dirs(
 ) -> Result<Vec<NamedComparison>, CurveError> {
     let a = curve_files(reference)?;
     let b = curve_files(test)?;
+    if a.is_empty() && b.is_empty() {
+        // A gate that compares nothing must not pass: most likely a wrong path.
+        return Err(CurveError::Read {
+            path: reference.display().to_string(),
+            what: format!("no curves (.mcap, .csv) here nor in {}", test.display()),
+        });
+    }
     let mut out = Vec::new();
     for name in a.union(&b) {
         let outcome = match (a.contains(name), b.contains(name)) {

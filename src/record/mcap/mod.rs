@@ -42,6 +42,8 @@ pub const CARRIAGE: &str = "/rig/carriage";
 pub const EVENTS: &str = "/rig/events";
 /// Topic of the static model's curve.
 pub const STATIC_CURVE: &str = "/static/curve";
+/// The name of the attachment holding the scenario file, verbatim.
+pub const SCENARIO_ATTACHMENT: &str = "scenario.toml";
 
 #[derive(Serialize)]
 struct LoadCellMsg {
@@ -254,7 +256,8 @@ impl McapRecorder {
             .map_err(std::io::Error::other)
     }
 
-    /// Finish the file with its metadata and publish it. Returns the final path.
+    /// Finish the file with its metadata (and the scenario file, from its `scenario_text`, as the
+    /// attachment [`SCENARIO_ATTACHMENT`]) and publish it. Returns the final path.
     fn close(mut self, mut metadata: BTreeMap<String, String>) -> Result<PathBuf, RecordError> {
         metadata.insert("handrig_version".into(), HANDRIG_VERSION.into());
         metadata.insert("rapier_version".into(), RAPIER_VERSION.into());
@@ -263,6 +266,17 @@ impl McapRecorder {
             path: tmp.clone(),
             source,
         };
+        if let Some(text) = metadata.get("scenario_text") {
+            self.writer
+                .attach(&mcap::Attachment {
+                    log_time: 0,
+                    create_time: 0,
+                    name: SCENARIO_ATTACHMENT.into(),
+                    media_type: "application/toml".into(),
+                    data: std::borrow::Cow::Borrowed(text.as_bytes()),
+                })
+                .map_err(mcap_err)?;
+        }
         self.writer
             .write_metadata(&Metadata {
                 name: "handrig".into(),

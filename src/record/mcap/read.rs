@@ -15,6 +15,8 @@ pub struct Recording {
     pub metadata: BTreeMap<String, String>,
     /// Whether the file has a summary section (it is finished).
     pub has_summary: bool,
+    /// The attachments, by name.
+    pub attachments: BTreeMap<String, Vec<u8>>,
 }
 
 /// Read a handrig MCAP recording.
@@ -52,6 +54,10 @@ pub fn read_recording(path: &Path) -> Result<Recording, RecordError> {
             if md.name == "handrig" {
                 rec.metadata = md.metadata;
             }
+        }
+        for idx in &summary.attachment_indexes {
+            let a = mcap::read::attachment(&bytes, idx).map_err(mcap_err)?;
+            rec.attachments.insert(a.name, a.data.into_owned());
         }
     }
     Ok(rec)
