@@ -34,9 +34,23 @@ impl Progress for Silent {
 }
 
 /// A shared handle to a progress display, for requests that are cloned and sent across threads.
-pub type SharedProgress = Arc<dyn Progress>;
+#[derive(Clone)]
+pub struct SharedProgress(pub Arc<dyn Progress>);
+
+impl std::ops::Deref for SharedProgress {
+    type Target = dyn Progress;
+    fn deref(&self) -> &(dyn Progress + 'static) {
+        &*self.0
+    }
+}
+
+impl std::fmt::Debug for SharedProgress {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("SharedProgress")
+    }
+}
 
 /// The silent display as a shared handle: the default of every request.
 pub fn silent() -> SharedProgress {
-    Arc::new(Silent)
+    SharedProgress(Arc::new(Silent))
 }

@@ -23,7 +23,7 @@ use std::sync::Arc;
 pub const COMPARISON_SAMPLE_STEP_M: f64 = 2.5e-4;
 
 /// What to run.
-#[derive(Clone)]
+#[derive(Clone, Debug)]
 pub struct PullRequest {
     /// Directions (degrees); the scenario's when `None`.
     pub directions_deg: Option<Vec<f64>>,
@@ -81,20 +81,6 @@ impl Default for PullRequest {
             },
             progress: silent(),
         }
-    }
-}
-
-impl std::fmt::Debug for PullRequest {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("PullRequest")
-            .field("directions_deg", &self.directions_deg)
-            .field("contact_model", &self.contact_model)
-            .field("out_dir", &self.out_dir)
-            .field("force", &self.force)
-            .field("tolerances", &self.tolerances)
-            .field("baseline", &self.baseline)
-            .field("rerun", &self.rerun)
-            .finish_non_exhaustive()
     }
 }
 

@@ -33,8 +33,8 @@ impl Progress for Bars {
 impl Bars {
     /// Bars on stderr, as a shared progress display.
     pub fn shared() -> SharedProgress {
-        Arc::new(Bars(indicatif::MultiProgress::with_draw_target(
+        SharedProgress(Arc::new(Bars(indicatif::MultiProgress::with_draw_target(
             indicatif::ProgressDrawTarget::stderr(),
-        )))
+        ))))
     }
 }

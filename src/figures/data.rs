@@ -15,7 +15,7 @@ use crate::statics::{
 use std::path::PathBuf;
 
 /// What to compute for the figures.
-#[derive(Clone)]
+#[derive(Clone, Debug)]
 pub struct FigureRequest {
     /// Work-field grid columns (Fig. 7, Fig. 9).
     pub field_nx: usize,

@@ -14,7 +14,7 @@ use crate::progress::{silent, SharedProgress};
 pub const WEAKEST_ANGLE_TOL_RAD: f64 = 1e-4 * std::f64::consts::PI / 180.0;
 
 /// What to compute besides the grasp.
-#[derive(Clone)]
+#[derive(Clone, Debug)]
 pub struct StaticRequest {
     /// Pull directions (degrees); the scenario's when `None`.
     pub directions_deg: Option<Vec<f64>>,
@@ -31,15 +31,6 @@ impl Default for StaticRequest {
             weakest: true,
             progress: silent(),
         }
-    }
-}
-
-impl std::fmt::Debug for StaticRequest {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("StaticRequest")
-            .field("directions_deg", &self.directions_deg)
-            .field("weakest", &self.weakest)
-            .finish_non_exhaustive()
     }
 }
 
