@@ -35,12 +35,15 @@ fn a_rig_curve_is_compared_with_its_baseline() {
     assert_eq!(code, 0, "{err}");
     // The same scenario again, against the first run: deterministic, so it agrees.
     let junit = d.join("pull.xml");
-    let (code, v, err) = pull(
-        scen,
-        b,
-        &["--baseline", a, "--junit", junit.to_str().unwrap()],
-    );
+    let plots = d.join("plots");
+    let (j, p) = (junit.to_str().unwrap(), plots.to_str().unwrap());
+    let (code, v, err) = pull(scen, b, &["--baseline", a, "--junit", j, "--plot", p]);
     assert_eq!(code, 0, "{err}");
+    let png = std::fs::read(plots.join("two_phalanx-w90-compare.png")).unwrap();
+    assert!(
+        png.starts_with(b"\x89PNG") && png.len() > 10_000,
+        "a drawn PNG"
+    );
     let base = &v["runs"][0]["baseline"];
     assert_eq!(base["agree"], true, "{base}");
     assert_eq!(base["missing"], false);

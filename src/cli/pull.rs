@@ -3,10 +3,12 @@
 use super::{check_directions, load, TolArgs};
 use anyhow::{bail, Context, Result};
 use clap::Args;
+use handrig::figures::write_comparison_plot;
 use handrig::progress::SharedProgress;
 use handrig::pulltest::PullReport;
 use handrig::record::{NamedComparison, PairOutcome};
 use handrig::report::junit_xml;
+use handrig::Curve;
 use handrig::{run_pull_test, ContactModel, PullError, PullRequest, RerunOutput, RigError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -48,6 +50,10 @@ pub struct PullArgs {
     /// Write a JUnit XML report: one test case per direction and check.
     #[arg(long)]
     junit: Option<PathBuf>,
+    /// Draw each direction's rig curve over its static curve, failed checks marked, as
+    /// DIR/<scenario>-w<deg>-compare.png.
+    #[arg(long)]
+    plot: Option<PathBuf>,
     #[command(flatten)]
     tol: TolArgs,
 }
@@ -110,6 +116,9 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
         );
         std::fs::write(path, xml).with_context(|| format!("writing {}", path.display()))?;
     }
+    if let Some(dir) = &a.plot {
+        plot_runs(&report, dir)?;
+    }
     if a.json {
         println!("{}", serde_json::to_string(&report.to_json())?);
     } else {
@@ -133,4 +142,16 @@ fn junit_cases(report: &PullReport) -> Vec<NamedComparison> {
         out.extend(r.baseline.clone());
     }
     out
+}
+
+/// Each direction's rig curve over its static curve, with the failed checks marked.
+fn plot_runs(report: &PullReport, dir: &std::path::Path) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    for r in &report.runs {
+        let stem = report.scenario.curve_stem(r.angle_deg);
+        let path = dir.join(format!("{stem}-compare.png"));
+        let (reference, test) = (Curve::from(&r.static_curve), Curve::from(&r.rig));
+        write_comparison_plot(&reference, &test, &r.comparison, &path)?;
+    }
+    Ok(())
 }
