@@ -93,13 +93,7 @@ fn other_hands_grasp_up_to_their_fold() {
         ),
     ];
     for (name, b, lengths, radii) in hands {
-        let hand = Hand {
-            half_palm_width_m: b,
-            thickness_m: 0.0085,
-            cable_tension_n: 22.0,
-            phalanx_lengths_m: lengths,
-            pulley_radii_m: radii,
-        };
+        let hand = Hand::new(b, 0.0085, 22.0, lengths, radii);
         // Bracket the fold on a 1 mm grid from a radius the fine scan grasps.
         let mut lo = 0.03;
         if !fine_scan_has_grasp(&hand, lo) {

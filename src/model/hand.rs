@@ -1,6 +1,11 @@
 //! The hand description (paper Fig. 1, Fig. 3, Table 2): two identical planar fingers of N
-//! phalanges on a flat palm, driven by one cable over pulleys. Immutable, SI units throughout
+//! phalanges on a flat palm, each driven by a cable over pulleys. Immutable, SI units throughout
 //! (m, N, N·m, rad).
+//!
+//! Beyond the paper's idealised finger (section 4: "ignores the return springs or mechanical
+//! stops"), each joint may have a torsion return spring and mechanical stops ([`Joint`]), and the
+//! actuator may hold its position once the grasp has settled ([`Actuation`]). The defaults are
+//! the paper's finger with the rig's stops, which the paper's grasps never reach.
 //!
 //! Frame: x along the palm, y out of it. The proximal joints sit at (−B, 0) and (+B, 0); the palm
 //! surface is the line y = t_p. The right finger is the reference; the left finger is its mirror
@@ -22,9 +27,114 @@ pub struct Hand {
     pub phalanx_lengths_m: Vec<f64>,
     /// r_j: pulley radii, proximal first (m). R_j = r_j / r_1.
     pub pulley_radii_m: Vec<f64>,
+    /// Each joint's return spring and stops, proximal first (one per phalanx).
+    pub joints: Vec<Joint>,
+    /// How the actuator drives the cable.
+    pub actuation: Actuation,
+}
+
+/// One joint's torsion return spring and mechanical stops. Angles are the relative joint angle
+/// θ_j, flexion positive.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Joint {
+    /// k_j: torsion spring stiffness (N·m/rad); its torque is −k_j (θ_j − θ_0,j).
+    pub stiffness_nm_per_rad: f64,
+    /// θ_0,j: the angle at which the spring exerts no torque (rad).
+    pub rest_angle_rad: f64,
+    /// The lower stop (rad): the joint cannot extend beyond it.
+    pub min_rad: f64,
+    /// The upper stop (rad): the joint cannot flex beyond it.
+    pub max_rad: f64,
+}
+
+impl Joint {
+    /// Today's rig stops without a spring: the proximal joint [0°, 170°] (the finger cannot fold
+    /// through the palm), the others [−10°, 170°] (a slight hyperextension allowance).
+    pub fn default_for(j: usize) -> Joint {
+        Joint {
+            stiffness_nm_per_rad: 0.0,
+            rest_angle_rad: 0.0,
+            min_rad: if j == 0 { 0.0 } else { -10f64.to_radians() },
+            max_rad: 170f64.to_radians(),
+        }
+    }
+
+    /// The spring's torque on the joint at angle `theta_rad`, −k (θ − θ_0) (N·m, flexion
+    /// positive).
+    pub fn spring_torque_nm(&self, theta_rad: f64) -> f64 {
+        -self.stiffness_nm_per_rad * (theta_rad - self.rest_angle_rad)
+    }
+
+    /// The spring's energy at `theta_rad`, ½ k (θ − θ_0)² (J).
+    pub fn spring_energy_j(&self, theta_rad: f64) -> f64 {
+        let d = theta_rad - self.rest_angle_rad;
+        0.5 * self.stiffness_nm_per_rad * d * d
+    }
+}
+
+/// How the actuator drives each finger's cable (scenario key `[hand] actuation`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum Actuation {
+    /// The paper's spring-loaded constant-force generator: the tension is F_a at all times.
+    #[default]
+    ConstantTension,
+    /// The actuator holds its position once the grasp has settled, and the cable between them is
+    /// a spring: T = max(0, F_a − k Δs), Δs = Σ r_j Δθ_j the cable taken up since the grasp
+    /// settled (flexion positive).
+    ElasticCable {
+        /// k (N/m).
+        stiffness_n_per_m: f64,
+    },
+    /// The actuator holds its position once the grasp has settled and the cable does not
+    /// stretch: Σ r_j θ_j cannot fall below its settled value, and the tension (≥ 0) is its
+    /// multiplier. The limit k → ∞ of the elastic cable.
+    Locked,
+}
+
+impl Actuation {
+    /// The name in scenario files: `constant_tension`, `elastic_cable`, `locked`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Actuation::ConstantTension => "constant_tension",
+            Actuation::ElasticCable { .. } => "elastic_cable",
+            Actuation::Locked => "locked",
+        }
+    }
+
+    /// Whether the actuator holds its position after the grasp (elastic or locked cable).
+    pub fn holds_position(&self) -> bool {
+        !matches!(self, Actuation::ConstantTension)
+    }
 }
 
 impl Hand {
+    /// The paper's idealised hand: no springs, today's stops, constant tension.
+    pub fn new(
+        half_palm_width_m: f64,
+        thickness_m: f64,
+        cable_tension_n: f64,
+        phalanx_lengths_m: Vec<f64>,
+        pulley_radii_m: Vec<f64>,
+    ) -> Hand {
+        let joints = (0..phalanx_lengths_m.len())
+            .map(Joint::default_for)
+            .collect();
+        Hand {
+            half_palm_width_m,
+            thickness_m,
+            cable_tension_n,
+            phalanx_lengths_m,
+            pulley_radii_m,
+            joints,
+            actuation: Actuation::ConstantTension,
+        }
+    }
+
+    /// Whether any joint has a return spring.
+    pub fn has_springs(&self) -> bool {
+        self.joints.iter().any(|j| j.stiffness_nm_per_rad != 0.0)
+    }
+
     /// Number of phalanges per finger, N.
     pub fn phalanges(&self) -> usize {
         self.phalanx_lengths_m.len()
@@ -55,14 +165,31 @@ impl Hand {
         self.actuation_torque_nm() / self.finger_length_m()
     }
 
-    /// The same hand with every length multiplied by `factor` (forces are unchanged by this).
+    /// The same hand with every length multiplied by `factor`. Forces are unchanged by this:
+    /// torques scale with the lengths, so spring stiffnesses (N·m/rad) scale by `factor` and a
+    /// cable stiffness (N/m) by 1/`factor`.
     pub fn scaled(&self, factor: f64) -> Hand {
+        let actuation = match self.actuation {
+            Actuation::ElasticCable { stiffness_n_per_m } => Actuation::ElasticCable {
+                stiffness_n_per_m: stiffness_n_per_m / factor,
+            },
+            other => other,
+        };
         Hand {
             half_palm_width_m: self.half_palm_width_m * factor,
             thickness_m: self.thickness_m * factor,
             cable_tension_n: self.cable_tension_n,
             phalanx_lengths_m: self.phalanx_lengths_m.iter().map(|l| l * factor).collect(),
             pulley_radii_m: self.pulley_radii_m.iter().map(|r| r * factor).collect(),
+            joints: self
+                .joints
+                .iter()
+                .map(|j| Joint {
+                    stiffness_nm_per_rad: j.stiffness_nm_per_rad * factor,
+                    ..*j
+                })
+                .collect(),
+            actuation,
         }
     }
 

@@ -11,7 +11,7 @@ mod validate;
 pub use contacts::{
     BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side,
 };
-pub use hand::{Hand, MAX_PHALANGES};
+pub use hand::{Actuation, Hand, Joint, MAX_PHALANGES};
 pub use rig_spec::{ContactModel, RigSpec};
 pub use scenario::{
     format_angle, AnalysisSpec, Problem, PullSpec, Scenario, ScenarioError, DEFAULT_SCENARIO,

@@ -1,7 +1,7 @@
 //! The scenario file's raw form as TOML gives it (with spans), and its validation: one check per
 //! section, every problem collected with its line, column, key, value and rule.
 
-use super::hand::{Hand, MAX_PHALANGES};
+use super::hand::{Actuation, Hand, MAX_PHALANGES};
 use super::rig_spec::{ContactModel, RigSpec};
 use super::scenario::{AnalysisSpec, Problem, PullSpec};
 use serde::de::IntoDeserializer;
@@ -44,6 +44,11 @@ pub(super) struct RawHand {
     cable_tension_n: Spanned<f64>,
     phalanx_lengths_mm: Spanned<Vec<Spanned<f64>>>,
     pulley_radii_mm: Spanned<Vec<Spanned<f64>>>,
+    joint_stiffness_nmm_per_rad: Option<Spanned<Vec<Spanned<f64>>>>,
+    joint_rest_angles_deg: Option<Spanned<Vec<Spanned<f64>>>>,
+    joint_limits_deg: Option<Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>>,
+    actuation: Option<Spanned<String>>,
+    cable_stiffness_n_per_mm: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -265,13 +270,167 @@ impl Checker<'_> {
                 ),
             );
         }
-        Hand {
-            half_palm_width_m: b * MM,
-            thickness_m: t * MM,
-            cable_tension_n: fa,
-            phalanx_lengths_m: lengths.iter().map(|l| l * MM).collect(),
-            pulley_radii_m: radii.iter().map(|r| r * MM).collect(),
+        let mut hand = Hand::new(
+            b * MM,
+            t * MM,
+            fa,
+            lengths.iter().map(|l| l * MM).collect(),
+            radii.iter().map(|r| r * MM).collect(),
+        );
+        if lengths.len() <= MAX_PHALANGES {
+            self.joints(h, &mut hand);
         }
+        hand.actuation = self.actuation(h);
+        hand
+    }
+
+    /// A per-joint list, if given, with one finite entry per phalanx.
+    fn per_joint(
+        &mut self,
+        v: &Option<Spanned<Vec<Spanned<f64>>>>,
+        key: &str,
+        n: usize,
+    ) -> Option<Vec<f64>> {
+        let v = v.as_ref()?;
+        if v.get_ref().len() != n {
+            self.push(
+                v.span(),
+                key,
+                format!(
+                    "must have one value per joint: {} values for {n} phalanges in hand.phalanx_lengths_mm",
+                    v.get_ref().len()
+                ),
+            );
+            return None;
+        }
+        let mut out = Vec::with_capacity(n);
+        for (i, x) in v.get_ref().iter().enumerate() {
+            if !x.get_ref().is_finite() {
+                self.push(x.span(), &format!("{key}[{i}]"), "must be a finite number");
+                return None;
+            }
+            out.push(*x.get_ref());
+        }
+        Some(out)
+    }
+
+    /// `[hand]` joints: stops as [min, max] pairs with min < max inside (−180°, 180°), springs
+    /// with a stiffness ≥ 0 and a rest angle between the stops.
+    fn joints(&mut self, h: &RawHand, hand: &mut Hand) {
+        let n = hand.phalanges();
+        if let Some(limits) = &h.joint_limits_deg {
+            self.limits(limits, hand);
+        }
+        let stiff_key = "hand.joint_stiffness_nmm_per_rad";
+        if let Some(k) = self.per_joint(&h.joint_stiffness_nmm_per_rad, stiff_key, n) {
+            for (j, kj) in k.into_iter().enumerate() {
+                if kj < 0.0 {
+                    let span = h.joint_stiffness_nmm_per_rad.as_ref().unwrap().get_ref()[j].span();
+                    let key = format!("{stiff_key}[{j}]");
+                    self.push(span, &key, "must be >= 0: a negative stiffness pushes the joint away from its rest angle");
+                }
+                // N·mm/rad to N·m/rad.
+                hand.joints[j].stiffness_nm_per_rad = kj * MM;
+            }
+        }
+        let rest_key = "hand.joint_rest_angles_deg";
+        if let Some(rest) = self.per_joint(&h.joint_rest_angles_deg, rest_key, n) {
+            for (j, deg) in rest.into_iter().enumerate() {
+                let joint = &mut hand.joints[j];
+                joint.rest_angle_rad = deg.to_radians();
+                if joint.rest_angle_rad < joint.min_rad || joint.rest_angle_rad > joint.max_rad {
+                    let span = h.joint_rest_angles_deg.as_ref().unwrap().get_ref()[j].span();
+                    self.push(
+                        span,
+                        &format!("{rest_key}[{j}]"),
+                        format!(
+                            "must lie between joint {}'s stops [{:.3}, {:.3}] degrees (hand.joint_limits_deg)",
+                            j + 1,
+                            joint.min_rad.to_degrees(),
+                            joint.max_rad.to_degrees()
+                        ),
+                    );
+                }
+            }
+        }
+    }
+
+    /// `joint_limits_deg = [[min, max], ...]`: one pair per joint, min < max, inside (−180°, 180°).
+    fn limits(&mut self, limits: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>, hand: &mut Hand) {
+        let key = "hand.joint_limits_deg";
+        let n = hand.phalanges();
+        if limits.get_ref().len() != n {
+            self.push(
+                limits.span(),
+                key,
+                format!(
+                    "must have one [min, max] pair per joint: {} pairs for {n} phalanges in hand.phalanx_lengths_mm",
+                    limits.get_ref().len()
+                ),
+            );
+            return;
+        }
+        for (j, pair) in limits.get_ref().iter().enumerate() {
+            let k = format!("{key}[{j}]");
+            let v: Vec<f64> = pair.get_ref().iter().map(|x| *x.get_ref()).collect();
+            if v.len() != 2 {
+                self.push(pair.span(), &k, "must be a pair [min, max] in degrees");
+            } else if !v.iter().all(|x| x.is_finite() && x.abs() < 180.0) {
+                self.push(
+                    pair.span(),
+                    &k,
+                    "must be finite angles strictly between -180 and 180 degrees",
+                );
+            } else if v[0] >= v[1] {
+                self.push(
+                    pair.span(),
+                    &k,
+                    format!("min must be less than max: {} >= {} degrees", v[0], v[1]),
+                );
+            } else {
+                hand.joints[j].min_rad = v[0].to_radians();
+                hand.joints[j].max_rad = v[1].to_radians();
+            }
+        }
+    }
+
+    /// `actuation`: one of the three, with `cable_stiffness_n_per_mm` for (and only for) the
+    /// elastic cable.
+    fn actuation(&mut self, h: &RawHand) -> Actuation {
+        let stiffness_key = "hand.cable_stiffness_n_per_mm";
+        let kind = h.actuation.as_ref().map(|a| a.get_ref().as_str());
+        let act = match kind {
+            None | Some("constant_tension") => Actuation::ConstantTension,
+            Some("locked") => Actuation::Locked,
+            Some("elastic_cable") => match &h.cable_stiffness_n_per_mm {
+                Some(k) => Actuation::ElasticCable {
+                    // N/mm to N/m.
+                    stiffness_n_per_m: self.positive(k, stiffness_key) / MM,
+                },
+                None => {
+                    let span = h.actuation.as_ref().unwrap().span();
+                    self.push(span, stiffness_key, "is required with actuation = \"elastic_cable\" (the cable's stiffness, N/mm)");
+                    Actuation::ConstantTension
+                }
+            },
+            Some(_) => {
+                let a = h.actuation.as_ref().unwrap();
+                self.push(
+                    a.span(),
+                    "hand.actuation",
+                    "must be one of \"constant_tension\", \"elastic_cable\", \"locked\"",
+                );
+                Actuation::ConstantTension
+            }
+        };
+        if let (Some(k), false) = (&h.cable_stiffness_n_per_mm, kind == Some("elastic_cable")) {
+            self.push(
+                k.span(),
+                stiffness_key,
+                "is used only with actuation = \"elastic_cable\"",
+            );
+        }
+        act
     }
 
     /// `[object]`: a positive radius the hand can span (Eq. 1), and fingers that reach it.

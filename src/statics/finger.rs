@@ -568,13 +568,7 @@ mod tests {
     use super::*;
 
     fn one_phalanx(radius_m: f64) -> (FingerSolver, Hand) {
-        let hand = Hand {
-            half_palm_width_m: 0.03,
-            thickness_m: 0.0085,
-            cable_tension_n: 22.0,
-            phalanx_lengths_m: vec![0.16],
-            pulley_radii_m: vec![0.01],
-        };
+        let hand = Hand::new(0.03, 0.0085, 22.0, vec![0.16], vec![0.01]);
         (FingerSolver::new(&hand, radius_m), hand)
     }
 
@@ -607,13 +601,7 @@ mod tests {
 
     #[test]
     fn a_free_phalanx_gap_is_its_distance_to_the_object_minus_r_plus_t() {
-        let hand = Hand {
-            half_palm_width_m: 0.03,
-            thickness_m: 0.0085,
-            cable_tension_n: 22.0,
-            phalanx_lengths_m: vec![0.08, 0.08],
-            pulley_radii_m: vec![0.01, 0.005],
-        };
+        let hand = Hand::new(0.03, 0.0085, 22.0, vec![0.08, 0.08], vec![0.01, 0.005]);
         let solver = FingerSolver::new(&hand, 0.065);
         let c = Vec2::new(0.0, 0.12);
         let cfg = solver.solve(c, None, Policy::MostClosed).unwrap();
