@@ -53,7 +53,7 @@ pub mod statics;
 
 pub use curve::{compare, Comparison, Curve, Tolerances};
 pub use math::Vec2;
-pub use model::{ContactModel, Contacts, Hand, RigSpec, Scenario, ScenarioError};
+pub use model::{Actuation, ContactModel, Contacts, Hand, Joint, RigSpec, Scenario, ScenarioError};
 pub use pulltest::{run_pull_test, PullError, PullReport, PullRequest, PullTest, RerunOutput};
 pub use rig::{run_pull, RigError, RigRun};
 pub use statics::{analyse, HoldCurve, StaticAnalysis, StaticModel, StaticRequest};

@@ -1,19 +1,58 @@
 //! Physical properties the static model must have whatever the hand: the contact force is the
 //! negative gradient of the work field (virtual work), the hand is mirror symmetric, forces are
 //! linear in the cable tension, and nothing but positions changes when all lengths are scaled.
+//! The first two hold for real fingers too: return springs, an elastic cable, both at once.
 
 use handrig::statics::grasp::{find_grasp, radius_search};
 use handrig::statics::hold::{hold_curve, HoldOptions, PointKind};
 use handrig::statics::{mirror, HandState, Policy, StaticModel};
-use handrig::Hand;
 use handrig::Scenario;
 use handrig::Vec2;
+use handrig::{Actuation, Hand};
 use std::collections::BTreeSet;
 use std::path::Path;
 
 fn hand(file: &str) -> (Hand, f64) {
     let s = Scenario::from_file(Path::new(file)).unwrap();
     (s.hand, s.object_radius_m)
+}
+
+/// The paper's hands and real fingers: springs with a rest angle inside the stops, an elastic
+/// cable, and both on the three-phalanx hand.
+fn cases() -> Vec<(String, Hand, f64)> {
+    let (h2, r2) = hand("scenarios/two_phalanx.toml");
+    let (h3, r3) = hand("scenarios/three_phalanx.toml");
+    let mut springs = h2.clone();
+    springs.joints[0].stiffness_nm_per_rad = 0.04;
+    springs.joints[1].stiffness_nm_per_rad = 0.02;
+    springs.joints[1].rest_angle_rad = 20f64.to_radians();
+    let mut elastic = h2.clone();
+    elastic.actuation = Actuation::ElasticCable {
+        stiffness_n_per_m: 5e3,
+    };
+    let mut both = h3.clone();
+    for (j, joint) in both.joints.iter_mut().enumerate() {
+        joint.stiffness_nm_per_rad = 0.01 * (3 - j) as f64;
+    }
+    both.actuation = Actuation::ElasticCable {
+        stiffness_n_per_m: 2e4,
+    };
+    vec![
+        ("two_phalanx".into(), h2, r2),
+        ("three_phalanx".into(), h3, r3),
+        ("two_phalanx with springs".into(), springs, r2),
+        ("two_phalanx with an elastic cable".into(), elastic, r2),
+        (
+            "three_phalanx with springs and an elastic cable".into(),
+            both,
+            r3,
+        ),
+    ]
+}
+
+/// The model during the pulls from the grasp (its cable law holds the settled take-up).
+fn pull_model(model: &StaticModel) -> StaticModel {
+    model.for_pull(&find_grasp(model).expect("stable grasp").state)
 }
 
 /// States of many contact types: the points of the hold curves in several directions.
@@ -43,14 +82,14 @@ fn sampled_states(model: &StaticModel) -> Vec<HandState> {
 
 #[test]
 fn contact_force_is_minus_the_gradient_of_the_work_field() {
-    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
-        let (h, r) = hand(file);
-        let model = StaticModel::new(&h, r);
+    for (file, h, r) in cases() {
+        let grasp_model = StaticModel::new(&h, r);
+        let model = pull_model(&grasp_model);
         let scale = h.force_scale_n();
         let d = 1e-6 * h.finger_length_m();
         let mut types = BTreeSet::new();
         let mut checked = 0;
-        for st in sampled_states(&model) {
+        for st in sampled_states(&grasp_model) {
             let v = |dp: Vec2| -> Option<f64> {
                 let s = model
                     .solve(st.position + dp, Some(&st), Policy::Continue)
@@ -88,10 +127,10 @@ fn contact_force_is_minus_the_gradient_of_the_work_field() {
 
 #[test]
 fn the_hand_is_mirror_symmetric() {
-    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
-        let (h, r) = hand(file);
-        let model = StaticModel::new(&h, r);
-        for st in sampled_states(&model) {
+    for (file, h, r) in cases() {
+        let grasp_model = StaticModel::new(&h, r);
+        let model = pull_model(&grasp_model);
+        for st in sampled_states(&grasp_model) {
             let m = model
                 .solve(mirror(st.position), None, Policy::MostClosed)
                 .expect("mirror position solves");
@@ -104,11 +143,11 @@ fn the_hand_is_mirror_symmetric() {
             }
         }
         // and so are the hold curves: W and π − W give the same F_h
-        let g = find_grasp(&model).unwrap();
+        let g = find_grasp(&grasp_model).unwrap();
         for w in [15.0f64, 40.0, 70.0] {
-            let a = hold_curve(&model, &g, w.to_radians(), &HoldOptions::default());
+            let a = hold_curve(&grasp_model, &g, w.to_radians(), &HoldOptions::default());
             let b = hold_curve(
-                &model,
+                &grasp_model,
                 &g,
                 (180.0 - w).to_radians(),
                 &HoldOptions::default(),

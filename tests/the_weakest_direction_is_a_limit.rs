@@ -5,41 +5,91 @@
 mod common;
 
 use handrig::progress::Silent;
-use handrig::statics::{find_grasp, hold_curve, weakest_direction, weakest_grid_rad, HoldOptions};
-use handrig::{Scenario, StaticModel};
+use handrig::statics::{
+    find_grasp, hold_curve, weakest_direction, weakest_grid_rad, Grasp, HoldOptions,
+    WeakestDirection,
+};
+use handrig::{Hand, Scenario, StaticModel};
 use std::path::Path;
+
+fn weakest(hand: &Hand, s: &Scenario) -> (StaticModel, Grasp, WeakestDirection) {
+    let model = StaticModel::new(hand, s.object_radius_m);
+    let g = find_grasp(&model).unwrap();
+    let opts = HoldOptions::for_scenario(s);
+    let grid = weakest_grid_rad(&s.analysis);
+    let w = weakest_direction(&model, &g, &grid, 1e-6, &opts, &Silent).unwrap();
+    (model, g, w)
+}
+
+/// The limit W → 0⁺ is the infimum: below every direction inside, approached by F_h at
+/// W = 1e-7 rad, and equal to the mirror direction's.
+fn assert_limit_is_infimum(file: &str, model: &StaticModel, g: &Grasp, w: &WeakestDirection) {
+    let s = Scenario::from_file(Path::new(file)).unwrap();
+    let opts = HoldOptions::for_scenario(&s);
+    assert!(w.at_boundary, "{file}: F_h falls towards the palm");
+    let b = w.boundary.as_ref().unwrap();
+    assert_eq!(b.angle_rad, 0.0);
+    assert!(b.monotone);
+    assert!(w.grid.iter().all(|&(_, f)| w.infimum_n < f), "{file}");
+    assert!(w.infimum_n < w.f_h_refined_n);
+    let near = hold_curve(model, g, 1e-7, &opts).f_h_refined_n;
+    assert!(
+        (near - w.infimum_n).abs() < 1e-5,
+        "{file}: {near} vs {}",
+        w.infimum_n
+    );
+    // The mirror image: pulled the other way along the palm, the same force (Eq. 4).
+    let mirrored = hold_curve(model, g, std::f64::consts::PI, &opts).f_h_refined_n;
+    assert!(
+        (mirrored - w.infimum_n).abs() < 1e-9 * w.infimum_n.max(1.0),
+        "{file}"
+    );
+    assert!((w.q_hold_infimum - w.infimum_n / s.hand.force_scale_n()).abs() < 1e-15);
+}
 
 #[test]
 fn the_infimum_is_the_limit_along_the_palm() {
-    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
-        let s = Scenario::from_file(Path::new(file)).unwrap();
-        let model = StaticModel::new(&s.hand, s.object_radius_m);
-        let g = find_grasp(&model).unwrap();
-        let opts = HoldOptions::for_scenario(&s);
-        let grid = weakest_grid_rad(&s.analysis);
-        let w = weakest_direction(&model, &g, &grid, 1e-6, &opts, &Silent).unwrap();
-        assert!(w.at_boundary, "{file}: F_h falls towards the palm");
-        let b = w.boundary.as_ref().unwrap();
-        assert_eq!(b.angle_rad, 0.0);
-        assert!(b.monotone);
-        // Below every direction inside, and below the refined interior minimum.
-        assert!(w.grid.iter().all(|&(_, f)| w.infimum_n < f), "{file}");
-        assert!(w.infimum_n < w.f_h_refined_n);
-        // The limit, approached from inside: F_h at W = 1e-7 rad is within 1e-5 N of it.
-        let near = hold_curve(&model, &g, 1e-7, &opts).f_h_refined_n;
-        assert!(
-            (near - w.infimum_n).abs() < 1e-5,
-            "{file}: {near} vs {}",
-            w.infimum_n
-        );
-        // The mirror image: pulled the other way along the palm, the same force (Eq. 4).
-        let mirrored = hold_curve(&model, &g, std::f64::consts::PI, &opts).f_h_refined_n;
-        assert!(
-            (mirrored - w.infimum_n).abs() < 1e-9 * w.infimum_n.max(1.0),
-            "{file}"
-        );
-        assert!((w.q_hold_infimum - w.infimum_n / s.hand.force_scale_n()).abs() < 1e-15);
-    }
+    let file = "scenarios/two_phalanx.toml";
+    let s = Scenario::from_file(Path::new(file)).unwrap();
+    let (model, g, w) = weakest(&s.hand, &s);
+    assert_limit_is_infimum(file, &model, &g, &w);
+}
+
+/// The three-phalanx hand pulled along the palm presses its proximal phalanx flat onto the palm:
+/// the proximal stop (θ_1 ≥ 0, the rig's rule too) holds it there. Without that stop the model
+/// lets the phalanx sink through the palm, and the weakest direction is the limit W → 0⁺; with
+/// it, F_h rises again below about 0.7° and the infimum is inside.
+#[test]
+fn the_proximal_stop_changes_the_three_phalanx_weakest_direction() {
+    let file = "scenarios/three_phalanx.toml";
+    let s = Scenario::from_file(Path::new(file)).unwrap();
+    let (_, _, w) = weakest(&s.hand, &s);
+    assert!(!w.at_boundary, "the stop holds F_h up along the palm");
+    let b = w.boundary.as_ref().unwrap();
+    assert!(!b.monotone);
+    assert!(
+        b.peak_contacts.to_string().contains("stops R1min"),
+        "{}",
+        b.peak_contacts
+    );
+    assert!(w.angle_rad > 0.0 && w.angle_rad < 1f64.to_radians());
+    assert!(w.grid.iter().all(|&(_, f)| w.infimum_n <= f));
+    assert!(w.infimum_n < b.f_h_refined_n);
+    assert_eq!(w.infimum_n, w.f_h_refined_n);
+
+    // The same hand with the proximal joint free to turn below the palm (no stop in reach).
+    let mut unstopped = s.hand.clone();
+    unstopped.joints[0].min_rad = -90f64.to_radians();
+    let (model, g, free) = weakest(&unstopped, &s);
+    assert_limit_is_infimum(file, &model, &g, &free);
+    // A different answer: 1.14182 N at W → 0⁺ without the stop, 1.14160 N at W ≈ 0.69° with it
+    // (the stop that holds F_h up along the palm lowers it a little further in).
+    assert!(
+        (free.infimum_n - w.infimum_n).abs() > 1e-4,
+        "{} vs {}",
+        free.infimum_n,
+        w.infimum_n
+    );
 }
 
 #[test]

@@ -89,9 +89,34 @@ impl ContactSet {
     }
 }
 
-/// The touching phalanges of both fingers of an `n`-phalanx hand, and whether the object rests
-/// on the palm. Shown as `L12/R12`, with `/P` on the palm. Two values are equal when the same
-/// parts touch (`n` only chooses how labels are written).
+/// Which joints of one finger rest on a mechanical stop: bit j for joint j + 1, at its lower or
+/// its upper stop.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Stops {
+    /// Joints on their lower stop.
+    pub at_min: ContactSet,
+    /// Joints on their upper stop.
+    pub at_max: ContactSet,
+}
+
+impl Stops {
+    /// No joint on a stop.
+    pub const NONE: Stops = Stops {
+        at_min: ContactSet(0),
+        at_max: ContactSet(0),
+    };
+
+    /// Whether no joint rests on a stop.
+    pub fn is_empty(&self) -> bool {
+        self.at_min.0 == 0 && self.at_max.0 == 0
+    }
+}
+
+/// The touching phalanges of both fingers of an `n`-phalanx hand, whether the object rests on
+/// the palm, which joints rest on their stops and whether a cable is slack. Shown as `L12/R12`,
+/// with `/P` on the palm, then ` stops R1min,L2max` and ` slack L` when there are any. Two values
+/// are equal when the same parts touch, the same stops hold and the same cables are slack (`n`
+/// only chooses how labels are written).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Contacts {
     /// Phalanges per finger, N.
@@ -100,21 +125,39 @@ pub struct Contacts {
     pub fingers: [ContactSet; 2],
     /// The palm pushes on the object.
     pub palm: bool,
+    /// `[left, right]` finger's joints on their stops.
+    pub stops: [Stops; 2],
+    /// `[left, right]` finger's cable is slack.
+    pub slack: [bool; 2],
 }
 
 impl PartialEq for Contacts {
     fn eq(&self, other: &Self) -> bool {
-        self.fingers == other.fingers && self.palm == other.palm
+        self.fingers == other.fingers
+            && self.palm == other.palm
+            && self.stops == other.stops
+            && self.slack == other.slack
     }
 }
 
 impl Contacts {
-    /// The contacts of an `n`-phalanx hand.
+    /// The contacts of an `n`-phalanx hand, no joint on a stop and both cables taut.
     pub fn new(n: usize, left: ContactSet, right: ContactSet, palm: bool) -> Contacts {
         Contacts {
             n,
             fingers: [left, right],
             palm,
+            stops: [Stops::NONE; 2],
+            slack: [false; 2],
+        }
+    }
+
+    /// The same contacts with `[left, right]` joints on stops and slack cables.
+    pub fn with_joints(self, stops: [Stops; 2], slack: [bool; 2]) -> Contacts {
+        Contacts {
+            stops,
+            slack,
+            ..self
         }
     }
 
@@ -148,26 +191,116 @@ impl Contacts {
                 gained: after.palm,
             });
         }
+        for side in Side::BOTH {
+            let (b, a) = (self.stops[side.index()], after.stops[side.index()]);
+            for j in 0..self.n.max(after.n) {
+                for (upper, was, is) in [
+                    (false, b.at_min.contains(j), a.at_min.contains(j)),
+                    (true, b.at_max.contains(j), a.at_max.contains(j)),
+                ] {
+                    if was != is {
+                        out.push(ContactChange {
+                            part: Part::Stop { side, j, upper },
+                            gained: is,
+                        });
+                    }
+                }
+            }
+        }
+        for side in Side::BOTH {
+            if self.slack[side.index()] != after.slack[side.index()] {
+                out.push(ContactChange {
+                    part: Part::Cable { side },
+                    gained: after.slack[side.index()],
+                });
+            }
+        }
+        out
+    }
+
+    /// The joint suffix of a label: ` stops R1min,L2max` and ` slack LR`, empty when no joint
+    /// is on a stop and both cables are taut.
+    fn joint_suffix(&self) -> String {
+        let mut stops = Vec::new();
+        for side in Side::BOTH {
+            let st = self.stops[side.index()];
+            for j in 0..self.n.max(1) {
+                for (set, name) in [(st.at_min, "min"), (st.at_max, "max")] {
+                    if set.contains(j) {
+                        stops.push(format!("{}{}{name}", side.letter(), j + 1));
+                    }
+                }
+            }
+        }
+        let mut out = String::new();
+        if !stops.is_empty() {
+            out.push_str(" stops ");
+            out.push_str(&stops.join(","));
+        }
+        if self.slack.iter().any(|&s| s) {
+            out.push_str(" slack ");
+            for side in Side::BOTH {
+                if self.slack[side.index()] {
+                    out.push(side.letter());
+                }
+            }
+        }
         out
     }
 }
 
 impl fmt::Display for Contacts {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "L{}/R{}{}",
+        let label = format!(
+            "L{}/R{}{}{}",
             self.fingers[0].label(self.n),
             self.fingers[1].label(self.n),
-            if self.palm { "/P" } else { "" }
-        )
+            if self.palm { "/P" } else { "" },
+            self.joint_suffix()
+        );
+        f.pad(&label)
     }
 }
 
-/// A contact label that is not of the form `L12/R12[/P]`.
+/// A contact label that is not of the form `L12/R12[/P][ stops R1min,...][ slack L]`.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("`{0}` is not a contact label like L12/R12 or L2/R2/P")]
+#[error("`{0}` is not a contact label like L12/R12, L2/R2/P or L12/R2 stops R2min slack L")]
 pub struct BadContactLabel(pub String);
+
+/// Parse the ` stops R1min,L2max` list of a label into `[left, right]` stops.
+fn parse_stops(
+    list: &str,
+    bad: impl Fn() -> BadContactLabel,
+) -> Result<[Stops; 2], BadContactLabel> {
+    let mut stops = [Stops::NONE; 2];
+    for item in list.split(',') {
+        let side = match item.chars().next() {
+            Some('L') => Side::Left,
+            Some('R') => Side::Right,
+            _ => return Err(bad()),
+        };
+        let rest = &item[1..];
+        let (num, upper) = if let Some(n) = rest.strip_suffix("min") {
+            (n, false)
+        } else if let Some(n) = rest.strip_suffix("max") {
+            (n, true)
+        } else {
+            return Err(bad());
+        };
+        let j: usize = num.parse().map_err(|_| bad())?;
+        if j == 0 || j > 32 {
+            return Err(bad());
+        }
+        let st = &mut stops[side.index()];
+        let set = if upper {
+            &mut st.at_max
+        } else {
+            &mut st.at_min
+        };
+        set.0 |= 1 << (j - 1);
+    }
+    Ok(stops)
+}
 
 impl std::str::FromStr for Contacts {
     type Err = BadContactLabel;
@@ -176,7 +309,26 @@ impl std::str::FromStr for Contacts {
     /// numbers for hands of ten phalanges or more.
     fn from_str(s: &str) -> Result<Contacts, BadContactLabel> {
         let bad = || BadContactLabel(s.to_string());
-        let mut parts = s.trim().split('/');
+        let mut words = s.split_whitespace();
+        let base = words.next().ok_or_else(bad)?;
+        let mut stops = [Stops::NONE; 2];
+        let mut slack = [false; 2];
+        let mut last = "";
+        while let Some(word) = words.next() {
+            let value = words.next().ok_or_else(bad)?;
+            match word {
+                "stops" if last.is_empty() => stops = parse_stops(value, bad)?,
+                "slack" if last != "slack" => {
+                    slack = [value.contains('L'), value.contains('R')];
+                    if value.is_empty() || value.chars().any(|c| c != 'L' && c != 'R') {
+                        return Err(bad());
+                    }
+                }
+                _ => return Err(bad()),
+            }
+            last = word;
+        }
+        let mut parts = base.split('/');
         let mut n = 1;
         let mut finger =
             |part: Option<&str>, letter: char| -> Result<ContactSet, BadContactLabel> {
@@ -211,7 +363,7 @@ impl std::str::FromStr for Contacts {
         if parts.next().is_some() {
             return Err(bad());
         }
-        Ok(Contacts::new(n, left, right, palm))
+        Ok(Contacts::new(n, left, right, palm).with_joints(stops, slack))
     }
 }
 
@@ -233,6 +385,20 @@ pub enum Part {
     },
     /// The palm.
     Palm,
+    /// A joint's mechanical stop (`gained`: the joint reaches it).
+    Stop {
+        /// The finger.
+        side: Side,
+        /// 0-based joint index (joint j + 1).
+        j: usize,
+        /// The upper (flexion) stop, else the lower.
+        upper: bool,
+    },
+    /// A finger's cable (`gained`: it goes slack).
+    Cable {
+        /// The finger.
+        side: Side,
+    },
 }
 
 /// One part starting or stopping to touch the object: `L1 lost`, `R2 gained`, `palm lost`.
@@ -250,6 +416,20 @@ impl fmt::Display for ContactChange {
         match self.part {
             Part::Phalanx { side, j } => write!(f, "{}{} {what}", side.letter(), j + 1),
             Part::Palm => write!(f, "palm {what}"),
+            Part::Stop { side, j, upper } => write!(
+                f,
+                "{}{} {} stop {}",
+                side.letter(),
+                j + 1,
+                if upper { "max" } else { "min" },
+                if self.gained { "reached" } else { "left" }
+            ),
+            Part::Cable { side } => write!(
+                f,
+                "{} cable {}",
+                side.letter(),
+                if self.gained { "slack" } else { "taut" }
+            ),
         }
     }
 }
@@ -319,11 +499,30 @@ mod tests {
 
     #[test]
     fn labels_read_back_as_the_same_contacts() {
-        for label in ["L12/R12", "L2/R2/P", "L/R1", "L1,10/R1,2"] {
+        for label in [
+            "L12/R12",
+            "L2/R2/P",
+            "L/R1",
+            "L1,10/R1,2",
+            "L3/R123/P stops R1min",
+            "L2/R12 stops L2max,R1min slack LR",
+            "L12/R12 slack R",
+        ] {
             let c: Contacts = label.parse().unwrap();
             assert_eq!(c.to_string(), label);
         }
-        for bad in ["", "R1/L1", "L1/R1/X", "L0/R1", "L1/R1/P/P", "Lx/R1"] {
+        for bad in [
+            "",
+            "R1/L1",
+            "L1/R1/X",
+            "L0/R1",
+            "L1/R1/P/P",
+            "Lx/R1",
+            "L1/R1 stops",
+            "L1/R1 stops R1mid",
+            "L1/R1 slack X",
+            "L1/R1 slack L stops R1min",
+        ] {
             assert!(bad.parse::<Contacts>().is_err(), "{bad}");
         }
     }
@@ -339,5 +538,12 @@ mod tests {
             .collect();
         assert_eq!(text, ["L1 lost", "palm lost"]);
         assert_eq!(after.changes_to(&before)[0].to_string(), "L1 gained");
+        let stopped: Contacts = "L2/R12 stops L2min slack R".parse().unwrap();
+        let text: Vec<String> = after
+            .changes_to(&stopped)
+            .iter()
+            .map(|c| c.to_string())
+            .collect();
+        assert_eq!(text, ["L2 min stop reached", "R cable slack"]);
     }
 }

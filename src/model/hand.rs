@@ -72,6 +72,12 @@ impl Joint {
     }
 }
 
+/// The stiffness with which both halves represent a locked actuator (N/m). A stable grasp is
+/// form-closed when the actuator locks (paper section 7.2), so a rigid lock has no finite F_h:
+/// the static model and the rig both use this stiff cable for the lock, and the README shows
+/// how F_h grows with the stiffness.
+pub const LOCKED_CABLE_STIFFNESS_N_PER_M: f64 = 1e6;
+
 /// How the actuator drives each finger's cable (scenario key `[hand] actuation`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum Actuation {

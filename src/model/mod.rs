@@ -9,9 +9,9 @@ pub mod scenario;
 mod validate;
 
 pub use contacts::{
-    BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side,
+    BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side, Stops,
 };
-pub use hand::{Actuation, Hand, Joint, MAX_PHALANGES};
+pub use hand::{Actuation, Hand, Joint, LOCKED_CABLE_STIFFNESS_N_PER_M, MAX_PHALANGES};
 pub use rig_spec::{ContactModel, RigSpec};
 pub use scenario::{
     format_angle, AnalysisSpec, Problem, PullSpec, Scenario, ScenarioError, DEFAULT_SCENARIO,

@@ -14,11 +14,48 @@
 //!   T_a R_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k), solved from the distal phalanx inwards;
 //!   a free joint k has no contact force and this sum must balance T_a R_k by itself.
 //!
-//! The finger is the constrained maximiser of Σ R_j θ_j (the cable potential V = −T_a Σ R_j θ_j),
-//! and the contact forces are its KKT multipliers; the resultant on the object is F_c = −∇V.
+//! The finger is the constrained minimiser of its potential U (the cable potential
+//! −T_a Σ R_j θ_j, plus the springs' and the elastic cable's energy), and the contact forces are
+//! its KKT multipliers; the resultant on the object is F_c = −∇W.
+//!
+//! Real fingers (beyond the paper's section 4, which "ignores the return springs or mechanical
+//! stops"): joint k's torque balance is, in general,
+//! T r_k − k_k (θ_k − θ_0,k) + λ_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k),
+//! with T the cable tension ([`CableLaw`]) and λ_k the stop reaction, a unilateral multiplier like
+//! the contact forces (λ_k ≥ 0 at the lower stop, ≤ 0 at the upper, zero between). A phalanx that
+//! touches and rests on its stop has its angle fixed by the stop, its contact force becomes an
+//! unknown, and its tangency (ε_k = 0) the equation that determines it.
 
 use crate::math::{brent, solve_linear, Vec2};
-use crate::model::{ContactSet, Hand, MAX_PHALANGES};
+use crate::model::{
+    Actuation, ContactSet, Hand, Joint, Stops, LOCKED_CABLE_STIFFNESS_N_PER_M, MAX_PHALANGES,
+};
+
+/// The cable tension law during a pull: constant, or an elastic cable whose actuator holds its
+/// position from the settled grasp on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CableLaw {
+    /// T = F_a.
+    Constant,
+    /// T = max(0, F_a − k (s − s_0)), s = Σ r_j θ_j the cable the finger's flexion takes up.
+    Elastic {
+        /// k (N/m).
+        stiffness_n_per_m: f64,
+        /// s_0 = Σ r_j θ_j at the settled grasp (m).
+        settled_take_up_m: f64,
+    },
+}
+
+/// The angle joint `j` is held at when `stops` puts it on a stop.
+fn stop_angle(stops: &Stops, j: usize, joint: &Joint) -> Option<f64> {
+    if stops.at_min.contains(j) {
+        Some(joint.min_rad)
+    } else if stops.at_max.contains(j) {
+        Some(joint.max_rad)
+    } else {
+        None
+    }
+}
 
 /// A solved finger: angles, contact positions, gaps and forces (right-finger frame, SI units).
 #[derive(Clone, Copy, Debug)]
@@ -42,6 +79,14 @@ pub struct FingerConfig {
     pub joints: [Vec2; MAX_PHALANGES + 1],
     /// Largest torque residual at the free joints, relative to T_a.
     pub residual: f64,
+    /// The joints resting on a stop.
+    pub stops: Stops,
+    /// λ_j: the stop reaction at joint j (N·m, flexion positive; zero off the stops).
+    pub stop_torque: [f64; MAX_PHALANGES],
+    /// The return spring's torque at joint j, −k_j (θ_j − θ_0,j) (N·m, flexion positive).
+    pub spring_torque: [f64; MAX_PHALANGES],
+    /// T: the cable tension (N).
+    pub tension_n: f64,
 }
 
 impl FingerConfig {
@@ -56,7 +101,22 @@ impl FingerConfig {
             gap: [0.0; MAX_PHALANGES],
             joints: [Vec2::zeros(); MAX_PHALANGES + 1],
             residual: 0.0,
+            stops: Stops::NONE,
+            stop_torque: [0.0; MAX_PHALANGES],
+            spring_torque: [0.0; MAX_PHALANGES],
+            tension_n: 0.0,
         }
+    }
+
+    /// The finger's mode: its touching phalanges, its joints on stops, and whether the cable is
+    /// slack. A change of mode along a pull is an event.
+    pub fn mode(&self) -> (ContactSet, Stops, bool) {
+        (self.set, self.stops, self.tension_n <= 0.0)
+    }
+
+    /// Whether the cable is slack (T = 0).
+    pub fn slack(&self) -> bool {
+        self.tension_n <= 0.0
     }
 
     /// e_j, the direction of phalanx j.
@@ -85,6 +145,11 @@ impl FingerConfig {
     /// Σ_j R_j θ_j: how far the cable has closed the finger (rad); V = −T_a times this.
     pub fn closure(&self, ratios: &[f64]) -> f64 {
         (0..self.n).map(|j| ratios[j] * self.theta[j]).sum()
+    }
+
+    /// s = Σ_j r_j θ_j: the cable the finger's flexion has taken up (m).
+    pub fn take_up_m(&self, radii: &[f64]) -> f64 {
+        (0..self.n).map(|j| radii[j] * self.theta[j]).sum()
     }
 
     /// Centre-line fingertip (m).
@@ -126,20 +191,58 @@ pub struct FingerSolver {
     h: f64,
     lengths: [f64; MAX_PHALANGES],
     ratios: [f64; MAX_PHALANGES],
+    radii: [f64; MAX_PHALANGES],
+    joints: [Joint; MAX_PHALANGES],
     ta: f64,
+    fa: f64,
+    cable: CableLaw,
+    /// No springs and a constant tension: the paper's finger, whose distal phalanx always
+    /// touches.
+    idealised: bool,
     total_length: f64,
     force_scale: f64,
 }
 
+/// A finger mode to solve: the touching phalanges and the joints on stops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Mode {
+    /// The touching phalanges.
+    pub set: ContactSet,
+    /// The joints on stops.
+    pub stops: Stops,
+}
+
+impl Mode {
+    /// Touching `set`, no joint on a stop.
+    pub fn touching(set: ContactSet) -> Mode {
+        Mode {
+            set,
+            stops: Stops::NONE,
+        }
+    }
+
+    /// Whether phalanx `j`'s slot in the unknowns is an unknown: its angle (free and off the
+    /// stops) or its contact force (touching and on a stop).
+    fn unknown(&self, j: usize) -> bool {
+        let stopped = self.stops.at_min.contains(j) || self.stops.at_max.contains(j);
+        self.set.contains(j) == stopped
+    }
+}
+
 impl FingerSolver {
-    /// A solver for `hand` holding an object of radius `radius_m`.
+    /// A solver for `hand` holding an object of radius `radius_m`, with a constant tension (the
+    /// grasp settles under the constant closing force; see [`Self::with_cable`] for the pull).
     pub fn new(hand: &Hand, radius_m: f64) -> Self {
         let n = hand.phalanges();
         let mut lengths = [0.0; MAX_PHALANGES];
         let mut ratios = [0.0; MAX_PHALANGES];
+        let mut radii = [0.0; MAX_PHALANGES];
+        let mut joints = [Joint::default_for(0); MAX_PHALANGES];
         for j in 0..n {
             lengths[j] = hand.phalanx_lengths_m[j];
             ratios[j] = hand.ratio(j);
+            radii[j] = hand.pulley_radii_m[j];
+            joints[j] = hand.joints[j];
         }
         FingerSolver {
             n,
@@ -147,10 +250,47 @@ impl FingerSolver {
             h: hand.thickness_m + radius_m,
             lengths,
             ratios,
+            radii,
+            joints,
             ta: hand.actuation_torque_nm(),
+            fa: hand.cable_tension_n,
+            cable: CableLaw::Constant,
+            idealised: !hand.has_springs(),
             total_length: hand.finger_length_m(),
             force_scale: hand.force_scale_n(),
         }
+    }
+
+    /// The same solver with the cable law of a pull from a finger settled in `settled`: the
+    /// hand's actuation decides (an elastic or locked cable holds the settled take-up).
+    pub fn for_pull(&self, actuation: Actuation, settled: &FingerConfig) -> FingerSolver {
+        let s0 = settled.take_up_m(self.radii());
+        let cable = match actuation {
+            Actuation::ConstantTension => CableLaw::Constant,
+            Actuation::ElasticCable { stiffness_n_per_m } => CableLaw::Elastic {
+                stiffness_n_per_m,
+                settled_take_up_m: s0,
+            },
+            Actuation::Locked => CableLaw::Elastic {
+                stiffness_n_per_m: LOCKED_CABLE_STIFFNESS_N_PER_M,
+                settled_take_up_m: s0,
+            },
+        };
+        self.with_cable(cable)
+    }
+
+    /// The same solver with another cable law.
+    pub fn with_cable(&self, cable: CableLaw) -> FingerSolver {
+        FingerSolver {
+            cable,
+            idealised: self.idealised && cable == CableLaw::Constant,
+            ..self.clone()
+        }
+    }
+
+    /// The cable law.
+    pub fn cable(&self) -> CableLaw {
+        self.cable
     }
 
     /// R_j for j = 0..N.
@@ -158,47 +298,91 @@ impl FingerSolver {
         &self.ratios[..self.n]
     }
 
+    /// r_j for j = 0..N (m).
+    pub fn radii(&self) -> &[f64] {
+        &self.radii[..self.n]
+    }
+
+    /// The joints' springs and stops.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints[..self.n]
+    }
+
     /// t + r_obj (m).
     pub fn reach_offset(&self) -> f64 {
         self.h
     }
 
-    /// The finger's configuration for contact set `set`, with the free phalanges' angles given by
-    /// `theta` (entries of touching phalanges are ignored). Torque residuals at the free joints are
-    /// returned in `res`. `None` when a touching phalanx cannot reach the object tangentially
-    /// (|C − J_j| ≤ r + t).
+    /// T / F_a for a finger whose cable has taken up `take_up_m`: exactly 1 at constant tension.
+    fn tension_factor(&self, take_up_m: f64) -> f64 {
+        match self.cable {
+            CableLaw::Constant => 1.0,
+            CableLaw::Elastic {
+                stiffness_n_per_m,
+                settled_take_up_m,
+            } => (1.0 - stiffness_n_per_m * (take_up_m - settled_take_up_m) / self.fa).max(0.0),
+        }
+    }
+
+    /// The finger's potential U (J): the cable's (−F_a s at constant tension; for the elastic
+    /// cable −F_a s + ½ k (s − s_0)² while taut, constant once slack) plus the springs'
+    /// ½ k_j (θ_j − θ_0,j)². F_c = −∇W with W the hand's U at equilibrium (Eq. 12).
+    pub fn potential_j(&self, cfg: &FingerConfig) -> f64 {
+        if self.idealised {
+            // V = −T_a Σ R_j θ_j, the paper's form (the same number as −F_a s).
+            return -self.ta * cfg.closure(self.ratios());
+        }
+        let s = cfg.take_up_m(self.radii());
+        let cable = match self.cable {
+            CableLaw::Constant => -self.fa * s,
+            CableLaw::Elastic {
+                stiffness_n_per_m: k,
+                settled_take_up_m: s0,
+            } => {
+                let d = (s - s0).min(self.fa / k);
+                -self.fa * (s0 + d) + 0.5 * k * d * d
+            }
+        };
+        let springs: f64 = (0..self.n)
+            .map(|j| self.joints[j].spring_energy_j(cfg.theta[j]))
+            .sum();
+        cable + springs
+    }
+
+    /// The finger's configuration in `mode`, with the unknowns `x` (the angles of free joints
+    /// off the stops, F_j / (T_a/L) for touching phalanges on a stop; other entries ignored).
+    /// Residuals are returned in `res`. `None` when a touching phalanx cannot reach the object
+    /// tangentially (|C − J_j| ≤ r + t).
     fn eval(
         &self,
         c: Vec2,
-        set: ContactSet,
-        theta: &[f64; MAX_PHALANGES],
+        mode: Mode,
+        x: &[f64; MAX_PHALANGES],
         res: &mut [f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
-        let mut cfg = FingerConfig::empty(self.n, set);
-        self.eval_into(c, set, theta, res, &mut cfg).then_some(cfg)
+        let mut cfg = FingerConfig::empty(self.n, mode.set);
+        self.eval_into(c, mode, x, res, &mut cfg).then_some(cfg)
     }
 
-    /// [`Self::eval`] writing into `cfg` (all of its first N entries); false when impossible.
-    fn eval_into(
+    /// The forward pass of [`Self::eval_into`]: angles, joints and contact positions from the
+    /// proximal phalanx outwards; the phalanx directions in `dirs`. False when impossible.
+    fn pose_into(
         &self,
         c: Vec2,
-        set: ContactSet,
-        theta: &[f64; MAX_PHALANGES],
-        res: &mut [f64; MAX_PHALANGES],
+        mode: Mode,
+        x: &[f64; MAX_PHALANGES],
         cfg: &mut FingerConfig,
+        dirs: &mut [Vec2; MAX_PHALANGES],
     ) -> bool {
-        let n = self.n;
         let h = self.h;
-        cfg.n = n;
-        cfg.set = set;
-        let mut dirs = [Vec2::zeros(); MAX_PHALANGES];
         let mut joint = Vec2::new(self.b, 0.0);
         let mut phi_prev = 0.0;
         let mut e_prev = Vec2::new(1.0, 0.0);
-        for k in 0..n {
+        for k in 0..self.n {
             cfg.joints[k] = joint;
             let d = c - joint;
-            let e = if set.contains(k) {
+            let stop = stop_angle(&mode.stops, k, &self.joints[k]);
+            let e = if let (true, None) = (mode.set.contains(k), stop) {
                 // Eq. 3 for a touching phalanx (ε = 0): d = p e + (t + r) n with n = R90 e, so
                 // p = sqrt(|d|² − (t + r)²) and e = (p d − (t + r) R90 d) / |d|².
                 let d2 = d.norm_squared();
@@ -215,8 +399,8 @@ impl FingerSolver {
                 cfg.gap[k] = 0.0;
                 e
             } else {
-                cfg.theta[k] = theta[k];
-                let phi = phi_prev + theta[k];
+                cfg.theta[k] = stop.unwrap_or(x[k]);
+                let phi = phi_prev + cfg.theta[k];
                 cfg.phi[k] = phi;
                 let (s, co) = phi.sin_cos();
                 cfg.p[k] = co * d.x + s * d.y;
@@ -229,42 +413,84 @@ impl FingerSolver {
             phi_prev = cfg.phi[k];
             e_prev = e;
         }
-        cfg.joints[n] = joint;
-        // Eq. 6 from the distal phalanx inwards: T_a R_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k).
+        cfg.joints[self.n] = joint;
+        true
+    }
+
+    /// [`Self::eval`] writing into `cfg` (all of its first N entries); false when impossible.
+    fn eval_into(
+        &self,
+        c: Vec2,
+        mode: Mode,
+        x: &[f64; MAX_PHALANGES],
+        res: &mut [f64; MAX_PHALANGES],
+        cfg: &mut FingerConfig,
+    ) -> bool {
+        let n = self.n;
+        cfg.n = n;
+        cfg.set = mode.set;
+        cfg.stops = mode.stops;
+        let mut dirs = [Vec2::zeros(); MAX_PHALANGES];
+        if !self.pose_into(c, mode, x, cfg, &mut dirs) {
+            return false;
+        }
+        let factor = self.tension_factor(cfg.take_up_m(self.radii()));
+        cfg.tension_n = self.fa * factor;
+        // Eq. 6 from the distal phalanx inwards, with springs and stops:
+        // T r_k + spring_k + λ_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k).
         let mut worst: f64 = 0.0;
         for k in (0..n).rev() {
             let ck = c - cfg.joints[k];
             let mut moment = 0.0;
             for j in (k + 1)..n {
-                if set.contains(j) {
+                if mode.set.contains(j) {
                     moment += cfg.force[j] * dirs[j].dot(&ck);
                 }
             }
-            if set.contains(k) {
-                cfg.force[k] = (self.ta * self.ratios[k] - moment) / cfg.p[k];
-                res[k] = 0.0;
-            } else {
-                cfg.force[k] = 0.0;
-                res[k] = self.ratios[k] - moment / self.ta;
-                worst = worst.max(res[k].abs());
+            let spring = self.joints[k].spring_torque_nm(cfg.theta[k]);
+            cfg.spring_torque[k] = spring;
+            let torque = self.ta * self.ratios[k] * factor + spring;
+            let stopped = stop_angle(&mode.stops, k, &self.joints[k]).is_some();
+            res[k] = 0.0;
+            cfg.stop_torque[k] = 0.0;
+            match (mode.set.contains(k), stopped) {
+                (true, false) => cfg.force[k] = (torque - moment) / cfg.p[k],
+                (true, true) => {
+                    cfg.force[k] = x[k] * self.force_scale;
+                    cfg.stop_torque[k] = moment + cfg.force[k] * cfg.p[k] - torque;
+                    // The tangency this phalanx's force must keep.
+                    res[k] = cfg.gap[k] / self.total_length;
+                    cfg.gap[k] = 0.0;
+                }
+                (false, true) => {
+                    cfg.force[k] = 0.0;
+                    cfg.stop_torque[k] = moment - torque;
+                }
+                (false, false) => {
+                    cfg.force[k] = 0.0;
+                    res[k] = (self.ratios[k] * factor + spring / self.ta) - moment / self.ta;
+                }
             }
+            worst = worst.max(res[k].abs());
         }
         cfg.residual = worst;
         true
     }
 
-    /// Solve the free joints' torque balance for contact set `set` by damped Newton from `seed`
-    /// (angles of all phalanges; those of touching ones are ignored). No feasibility check.
-    pub fn solve_set(
+    /// Solve `mode` by damped Newton from `seed` (the unknowns of [`Self::eval`]: angles of free
+    /// joints, scaled forces of touching phalanges on stops; other entries are ignored). No
+    /// feasibility check.
+    pub fn solve_mode(
         &self,
         c: Vec2,
-        set: ContactSet,
+        mode: Mode,
         seed: &[f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
+        let set = mode.set;
         let mut free = [0usize; MAX_PHALANGES];
         let mut m = 0;
         for j in 0..self.n {
-            if !set.contains(j) {
+            if mode.unknown(j) {
                 free[m] = j;
                 m += 1;
             }
@@ -277,7 +503,7 @@ impl FingerSolver {
             FingerConfig::empty(self.n, set),
         ];
         let mut cur = 0;
-        if !self.eval_into(c, set, &x, &mut res, &mut bufs[0]) {
+        if !self.eval_into(c, mode, &x, &mut res, &mut bufs[0]) {
             return None;
         }
         if m == 0 {
@@ -293,7 +519,7 @@ impl FingerSolver {
                 return Some(bufs[cur]);
             }
             let other = 1 - cur;
-            if !self.jacobian(c, set, free, (&x, &res), &mut jac, &mut bufs[other]) {
+            if !self.jacobian(c, mode, free, (&x, &res), &mut jac, &mut bufs[other]) {
                 return None;
             }
             for (i, &ji) in free.iter().enumerate() {
@@ -310,7 +536,7 @@ impl FingerSolver {
                 for (i, &ji) in free.iter().enumerate() {
                     xt[ji] = x[ji] + alpha * dx[i];
                 }
-                if self.eval_into(c, set, &xt, &mut r1, &mut bufs[other]) {
+                if self.eval_into(c, mode, &xt, &mut r1, &mut bufs[other]) {
                     let ft = norm(&r1);
                     if ft < f0 {
                         x = xt;
@@ -337,7 +563,7 @@ impl FingerSolver {
     fn jacobian(
         &self,
         c: Vec2,
-        set: ContactSet,
+        mode: Mode,
         free: &[usize],
         (x, res): (&[f64; MAX_PHALANGES], &[f64; MAX_PHALANGES]),
         jac: &mut [[f64; MAX_PHALANGES]; MAX_PHALANGES],
@@ -348,11 +574,11 @@ impl FingerSolver {
         for (q, &jq) in free.iter().enumerate() {
             let mut xp = *x;
             xp[jq] += delta;
-            let sgn = if self.eval_into(c, set, &xp, &mut r1, scratch) {
+            let sgn = if self.eval_into(c, mode, &xp, &mut r1, scratch) {
                 1.0
             } else {
                 xp[jq] = x[jq] - delta;
-                if !self.eval_into(c, set, &xp, &mut r1, scratch) {
+                if !self.eval_into(c, mode, &xp, &mut r1, scratch) {
                     return false;
                 }
                 -1.0
@@ -371,7 +597,8 @@ impl FingerSolver {
         match free.len() {
             0 => {
                 let mut res = [0.0; MAX_PHALANGES];
-                if let Some(cfg) = self.eval(c, set, &[0.0; MAX_PHALANGES], &mut res) {
+                let zeros = [0.0; MAX_PHALANGES];
+                if let Some(cfg) = self.eval(c, Mode::touching(set), &zeros, &mut res) {
                     out.push(cfg);
                 }
             }
@@ -391,7 +618,8 @@ impl FingerSolver {
         let mut th2 = [0.0; MAX_PHALANGES];
         let mut resid = |x: f64| -> Option<f64> {
             th2[k] = x;
-            self.eval(c, set, &th2, &mut r2).map(|_| r2[k])
+            self.eval(c, Mode::touching(set), &th2, &mut r2)
+                .map(|_| r2[k])
         };
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
         let mut prev: (f64, Option<f64>) = (lo, resid(lo));
@@ -423,7 +651,7 @@ impl FingerSolver {
                 continue;
             };
             theta[k] = root;
-            if let Some(cfg) = self.solve_set(c, set, &theta) {
+            if let Some(cfg) = self.solve_mode(c, Mode::touching(set), &theta) {
                 out.push(cfg);
             }
         }
@@ -444,7 +672,7 @@ impl FingerSolver {
                 rem /= per;
                 theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
             }
-            let Some(cfg) = self.solve_set(c, set, &theta) else {
+            let Some(cfg) = self.solve_mode(c, Mode::touching(set), &theta) else {
                 continue;
             };
             let dup = out.iter().any(|o| {
@@ -457,8 +685,10 @@ impl FingerSolver {
     }
 
     /// The least relative margin of the feasibility conditions: F_j > 0 (Eq. 7) and 0 < p_j < l_j
-    /// (Eq. 8) for touching phalanges, ε_j > 0 (Eq. 10) for free ones, and the centre-line
-    /// fingertip above y = 0 (Eq. 15). Positive means feasible.
+    /// (Eq. 8) for touching phalanges, ε_j > 0 (Eq. 10) for free ones, the centre-line
+    /// fingertip above y = 0 (Eq. 15), and the stops (the rig's rule too): a joint off its stops
+    /// lies between them, a joint on a stop is pushed onto it (λ ≥ 0 at the lower stop, ≤ 0 at
+    /// the upper). Positive means feasible.
     pub fn margin(&self, cfg: &FingerConfig) -> f64 {
         let mut m = cfg.tip().y / self.total_length;
         for j in 0..self.n {
@@ -470,6 +700,15 @@ impl FingerSolver {
             } else {
                 m = m.min(cfg.gap[j] / self.total_length);
             }
+            let joint = &self.joints[j];
+            m = m.min(if cfg.stops.at_min.contains(j) {
+                cfg.stop_torque[j] / self.ta
+            } else if cfg.stops.at_max.contains(j) {
+                -cfg.stop_torque[j] / self.ta
+            } else {
+                let pi = std::f64::consts::PI;
+                ((cfg.theta[j] - joint.min_rad) / pi).min((joint.max_rad - cfg.theta[j]) / pi)
+            });
         }
         m
     }
@@ -478,12 +717,77 @@ impl FingerSolver {
         cfg.residual < 1e-9 && self.margin(cfg) >= -FEASIBILITY_TOL
     }
 
-    /// Every contact set that can be an equilibrium: those in which the distal phalanx touches
-    /// (without springs or stops R_N T_a is otherwise unbalanced).
+    /// The unknowns of `mode` taken from a solved configuration: the angles, and for touching
+    /// phalanges on a stop their scaled force.
+    fn seed(&self, cfg: &FingerConfig, mode: Mode) -> [f64; MAX_PHALANGES] {
+        let mut x = cfg.theta;
+        for (j, xj) in x.iter_mut().enumerate().take(self.n) {
+            if mode.set.contains(j) && stop_angle(&mode.stops, j, &self.joints[j]).is_some() {
+                *xj = cfg.force[j].max(0.0) / self.force_scale;
+            }
+        }
+        x
+    }
+
+    /// The stops as an active set: a joint past a stop is put on it, a joint whose stop would
+    /// have to pull is released, and the mode is solved again from the current state, until
+    /// nothing changes. `None` when a corrected mode has no solution.
+    fn settle_stops(&self, c: Vec2, mut cfg: FingerConfig) -> Option<FingerConfig> {
+        let tol = FEASIBILITY_TOL;
+        for _ in 0..=2 * self.n {
+            let mut stops = cfg.stops;
+            for j in 0..self.n {
+                let joint = &self.joints[j];
+                let bit = 1u32 << j;
+                if stops.at_min.contains(j) {
+                    if cfg.stop_torque[j] < -tol * self.ta {
+                        stops.at_min.0 &= !bit;
+                    }
+                } else if stops.at_max.contains(j) {
+                    if cfg.stop_torque[j] > tol * self.ta {
+                        stops.at_max.0 &= !bit;
+                    }
+                } else if cfg.theta[j] < joint.min_rad {
+                    stops.at_min.0 |= bit;
+                } else if cfg.theta[j] > joint.max_rad {
+                    stops.at_max.0 |= bit;
+                }
+            }
+            if stops == cfg.stops {
+                return Some(cfg);
+            }
+            let mode = Mode {
+                set: cfg.set,
+                stops,
+            };
+            cfg = self.solve_mode(c, mode, &self.seed(&cfg, mode))?;
+        }
+        None
+    }
+
+    /// Every contact set that can be an equilibrium. For the paper's finger (no springs, constant
+    /// tension) those in which the distal phalanx touches: R_N T_a is otherwise unbalanced (but
+    /// by the upper stop of a fully curled distal joint, which no grasp reaches). With springs or
+    /// a cable that can go slack, every set, the empty one included.
     fn contact_sets(&self) -> impl Iterator<Item = ContactSet> {
         let n = self.n;
         let distal = 1u32 << (n - 1);
-        (0..distal).rev().map(move |rest| ContactSet(distal | rest))
+        let (fixed, count) = if self.idealised {
+            (distal, distal)
+        } else {
+            (0, 1u32 << n)
+        };
+        (0..count).rev().map(move |rest| ContactSet(fixed | rest))
+    }
+
+    /// How closed a configuration is, for [`Policy::MostClosed`]: Σ R_j θ_j for the paper's
+    /// finger, −U / T_a with springs or an elastic cable (the lowest potential).
+    fn closedness(&self, cfg: &FingerConfig) -> f64 {
+        if self.idealised {
+            cfg.closure(self.ratios())
+        } else {
+            -self.potential_j(cfg) / self.ta
+        }
     }
 
     /// The finger's equilibrium on an object centred at `c` (right-finger frame).
@@ -494,7 +798,12 @@ impl FingerSolver {
         policy: Policy,
     ) -> Result<FingerConfig, NoFingerEquilibrium> {
         if let (Policy::Continue, Some(h)) = (policy, hint) {
-            if let Some(cfg) = self.solve_set(c, h.set, &h.theta) {
+            let mode = Mode {
+                set: h.set,
+                stops: h.stops,
+            };
+            let cfg = self.solve_mode(c, mode, &self.seed(h, mode));
+            if let Some(cfg) = cfg.and_then(|cfg| self.settle_stops(c, cfg)) {
                 if self.feasible(&cfg) {
                     return Ok(cfg);
                 }
@@ -506,8 +815,12 @@ impl FingerSolver {
         let mut candidates: Vec<FingerConfig> = Vec::new();
         if let Some(h) = hint {
             for set in self.contact_sets() {
-                if let Some(cfg) = self.solve_set(c, set, &h.theta) {
-                    candidates.push(cfg);
+                let mode = Mode {
+                    set,
+                    stops: h.stops,
+                };
+                if let Some(cfg) = self.solve_mode(c, mode, &self.seed(h, mode)) {
+                    candidates.extend(self.settle_stops(c, cfg));
                 }
             }
         }
@@ -517,10 +830,26 @@ impl FingerSolver {
             (Policy::Continue, Some(_)) => false,
         };
         if cold {
+            let mut found = Vec::new();
             for set in self.contact_sets() {
-                self.cold_solutions(c, set, &mut candidates);
+                self.cold_solutions(c, set, &mut found);
             }
+            candidates.extend(
+                found
+                    .into_iter()
+                    .filter_map(|cfg| self.settle_stops(c, cfg)),
+            );
         }
+        self.choose(candidates, hint, policy)
+    }
+
+    /// The best feasible candidate by `policy`.
+    fn choose(
+        &self,
+        candidates: Vec<FingerConfig>,
+        hint: Option<&FingerConfig>,
+        policy: Policy,
+    ) -> Result<FingerConfig, NoFingerEquilibrium> {
         let mut best: Option<(f64, FingerConfig)> = None;
         let mut best_margin = f64::NEG_INFINITY;
         for cfg in candidates {
@@ -533,7 +862,7 @@ impl FingerSolver {
                 (Policy::Continue, Some(h)) => -(0..self.n)
                     .map(|j| (cfg.theta[j] - h.theta[j]).abs())
                     .sum::<f64>(),
-                _ => cfg.closure(self.ratios()),
+                _ => self.closedness(&cfg),
             };
             if best.as_ref().is_none_or(|(s, _)| score > *s) {
                 best = Some((score, cfg));

@@ -20,7 +20,7 @@ pub mod grasp;
 pub mod hold;
 
 pub use analysis::{analyse, StaticAnalysis, StaticRequest};
-pub use finger::{FingerConfig, FingerSolver, NoFingerEquilibrium, Policy};
+pub use finger::{CableLaw, FingerConfig, FingerSolver, Mode, NoFingerEquilibrium, Policy};
 pub use grasp::{find_grasp, radius_search, Grasp, GraspOutcome, NoGrasp, RadiusSearch};
 pub use hold::{
     hold_curve, hold_summary, weakest_direction, weakest_grid_rad, BoundaryLimit, CurveEnd,
@@ -83,10 +83,13 @@ pub struct HandState {
 }
 
 impl HandState {
-    /// The touching phalanges of both fingers (the palm is not part of a hand state), shown as
-    /// e.g. "L12/R12".
+    /// The touching phalanges of both fingers (the palm is not part of a hand state), their
+    /// joints on stops and slack cables, shown as e.g. "L12/R12" or "L2/R12 stops L2min".
     pub fn contacts(&self) -> Contacts {
-        Contacts::new(self.right.n, self.left.set, self.right.set, false)
+        Contacts::new(self.right.n, self.left.set, self.right.set, false).with_joints(
+            [self.left.stops, self.right.stops],
+            [self.left.slack(), self.right.slack()],
+        )
     }
 
     /// The finger on `side` (in its own right-finger frame).
@@ -97,9 +100,10 @@ impl HandState {
         }
     }
 
-    /// Whether both fingers have the same contact sets as `other`.
+    /// Whether both fingers are in the same mode as in `other`: the same contact sets, joints on
+    /// stops and slack cables.
     pub fn same_contacts(&self, other: &HandState) -> bool {
-        self.left.set == other.left.set && self.right.set == other.right.set
+        self.left.mode() == other.left.mode() && self.right.mode() == other.right.mode()
     }
 }
 
@@ -113,16 +117,33 @@ pub fn mirror(v: Vec2) -> Vec2 {
 pub struct StaticModel {
     hand: Hand,
     radius_m: f64,
-    finger: FingerSolver,
+    /// `[left, right]`: the same finger, each with its own cable law during a pull (an elastic
+    /// or locked cable holds that finger's settled take-up).
+    fingers: [FingerSolver; 2],
 }
 
 impl StaticModel {
-    /// The model of `hand` with an object of radius `radius_m`.
+    /// The model of `hand` with an object of radius `radius_m`, its cables at constant tension
+    /// (as while a grasp settles).
     pub fn new(hand: &Hand, radius_m: f64) -> Self {
+        let finger = FingerSolver::new(hand, radius_m);
         StaticModel {
             hand: hand.clone(),
             radius_m,
-            finger: FingerSolver::new(hand, radius_m),
+            fingers: [finger.clone(), finger],
+        }
+    }
+
+    /// The model during a pull from the settled grasp `settled`: the hand's actuation sets each
+    /// cable's law (at constant tension, the same model).
+    pub fn for_pull(&self, settled: &HandState) -> StaticModel {
+        let act = self.hand.actuation;
+        StaticModel {
+            fingers: [
+                self.fingers[0].for_pull(act, &settled.left),
+                self.fingers[1].for_pull(act, &settled.right),
+            ],
+            ..self.clone()
         }
     }
 
@@ -136,9 +157,14 @@ impl StaticModel {
         self.radius_m
     }
 
-    /// The finger solver (right-finger frame).
+    /// The right finger's solver (right-finger frame).
     pub fn finger(&self) -> &FingerSolver {
-        &self.finger
+        &self.fingers[1]
+    }
+
+    /// The solver of the finger on `side` (in its own right-finger frame).
+    pub fn finger_on(&self, side: Side) -> &FingerSolver {
+        &self.fingers[side.index()]
     }
 
     /// Y of the object centre when it rests on the palm, r_obj + t_p (Eq. 16) (m).
@@ -150,7 +176,7 @@ impl StaticModel {
     /// fingers with the contact at the tip, sqrt(L² + (r + t)² − B²) (m).
     pub fn reach_height_m(&self) -> f64 {
         let l = self.hand.finger_length_m();
-        let h = self.finger.reach_offset();
+        let h = self.finger().reach_offset();
         let b = self.hand.half_palm_width_m;
         (l * l + h * h - b * b).max(0.0).sqrt()
     }
@@ -169,15 +195,13 @@ impl StaticModel {
                 palm_m: palm,
             });
         }
-        let right = self
-            .finger
+        let right = self.fingers[1]
             .solve(position, hint.map(|h| &h.right), policy)
             .map_err(|reason| NoEquilibrium::Finger {
                 side: Side::Right,
                 reason,
             })?;
-        let left = self
-            .finger
+        let left = self.fingers[0]
             .solve(mirror(position), hint.map(|h| &h.left), policy)
             .map_err(|reason| NoEquilibrium::Finger {
                 side: Side::Left,
@@ -193,11 +217,12 @@ impl StaticModel {
         })
     }
 
-    /// The cable potential V = −T_a Σ_i Σ_j R_j θ_ij of a state (J). Eq. 12: the work needed to
-    /// move the object from A to B is V_B − V_A = T_a Σ R_j (θ_jA − θ_jB).
+    /// The hand's potential of a state (J): for the paper's finger the cable potential
+    /// V = −T_a Σ_i Σ_j R_j θ_ij (Eq. 12: the work needed to move the object from A to B is
+    /// V_B − V_A = T_a Σ R_j (θ_jA − θ_jB)); with springs or an elastic cable, their energy too
+    /// ([`FingerSolver::potential_j`]).
     pub fn potential_j(&self, state: &HandState) -> f64 {
-        let r = self.finger.ratios();
-        -self.hand.actuation_torque_nm() * (state.right.closure(r) + state.left.closure(r))
+        self.fingers[0].potential_j(&state.left) + self.fingers[1].potential_j(&state.right)
     }
 
     /// The work (Eq. 12) needed to move the object from `from` to `to` (J).

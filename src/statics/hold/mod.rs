@@ -173,6 +173,8 @@ pub fn hold_curve(
     angle_rad: f64,
     opts: &HoldOptions,
 ) -> HoldCurve {
+    // From the settled grasp on, an elastic or locked cable holds its take-up.
+    let model = &model.for_pull(&grasp.state);
     let line = PullLine::new(model, grasp, angle_rad);
     let mut walk = Walk::start(&line, grasp, opts);
     let end = loop {

@@ -146,13 +146,6 @@ pub fn weakest_direction(
         .iter()
         .enumerate()
         .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
-    let lo = if i_min > 0 { grid[i_min - 1].0 } else { w_min };
-    let hi = if i_min + 1 < grid.len() {
-        grid[i_min + 1].0
-    } else {
-        w_min
-    };
-    let (mut w_best, mut f_best) = (w_min, f_min);
     let curve = |w: f64| hold_curve(model, grasp, w, opts);
     let edge = match i_min {
         0 => Some(0.0),
@@ -160,6 +153,21 @@ pub fn weakest_direction(
         _ => None,
     };
     let boundary = edge.map(|e| boundary_limit(&curve, e, (w_min, f_min)));
+    // The refined search brackets the grid minimum by its neighbours. At the first or last grid
+    // point, when F_h does not keep falling towards the open end (a stop, say, holds it up
+    // there), the minimum may lie between the grid point and the end: the bracket extends there.
+    let open_end = boundary.as_ref().is_some_and(|b| !b.monotone);
+    let lo = match (i_min, open_end) {
+        (0, true) => w_min * 1e-3,
+        (0, false) => w_min,
+        _ => grid[i_min - 1].0,
+    };
+    let hi = match (i_min + 1 < grid.len(), open_end) {
+        (true, _) => grid[i_min + 1].0,
+        (false, true) => std::f64::consts::PI - (std::f64::consts::PI - w_min) * 1e-3,
+        (false, false) => w_min,
+    };
+    let (mut w_best, mut f_best) = (w_min, f_min);
     if hi > lo {
         if let Some((w, negf)) = golden_max(|w| Some(-f_h(w)), lo, hi, angle_tol_rad) {
             if -negf < f_best {
