@@ -219,3 +219,96 @@ fn every_problem_is_reported_not_only_the_first() {
     assert_eq!(keys, ["hand.thickness_mm", "object.radius_mm"]);
     assert_eq!(err.problems()[0].line, 7);
 }
+
+/// The real-finger keys of `[hand]`, added after the pulley radii.
+fn with_joint_keys(keys: &str) -> String {
+    replace(
+        "pulley_radii_mm = [10.0, 5.0]",
+        &format!("pulley_radii_mm = [10.0, 5.0]\n{keys}"),
+    )
+}
+
+#[test]
+fn bad_springs_stops_and_cables_are_named() {
+    rejects(
+        "negative_stiffness",
+        &with_joint_keys("joint_stiffness_nmm_per_rad = [40.0, -1.0]"),
+        "hand.joint_stiffness_nmm_per_rad[1]",
+        "must be >= 0",
+    );
+    rejects(
+        "stiffness_length",
+        &with_joint_keys("joint_stiffness_nmm_per_rad = [40.0]"),
+        "hand.joint_stiffness_nmm_per_rad",
+        "one value per joint: 1 values for 2 phalanges",
+    );
+    rejects(
+        "rest_outside_stops",
+        &with_joint_keys(
+            "joint_limits_deg = [[0.0, 120.0], [-10.0, 90.0]]\njoint_rest_angles_deg = [0.0, 100.0]",
+        ),
+        "hand.joint_rest_angles_deg[1]",
+        "must lie between joint 2's stops [-10.000, 90.000] degrees",
+    );
+    rejects(
+        "min_above_max",
+        &with_joint_keys("joint_limits_deg = [[0.0, 170.0], [50.0, 20.0]]"),
+        "hand.joint_limits_deg[1]",
+        "min must be less than max: 50 >= 20 degrees",
+    );
+    rejects(
+        "limits_length",
+        &with_joint_keys("joint_limits_deg = [[0.0, 170.0]]"),
+        "hand.joint_limits_deg",
+        "one [min, max] pair per joint",
+    );
+    rejects(
+        "limits_not_a_pair",
+        &with_joint_keys("joint_limits_deg = [[0.0, 170.0], [5.0]]"),
+        "hand.joint_limits_deg[1]",
+        "must be a pair [min, max]",
+    );
+    rejects(
+        "unknown_actuation",
+        &with_joint_keys("actuation = \"hydraulic\""),
+        "hand.actuation",
+        "must be one of \"constant_tension\", \"elastic_cable\", \"locked\"",
+    );
+    rejects(
+        "elastic_without_stiffness",
+        &with_joint_keys("actuation = \"elastic_cable\""),
+        "hand.cable_stiffness_n_per_mm",
+        "is required with actuation = \"elastic_cable\"",
+    );
+    rejects(
+        "stiffness_without_elastic",
+        &with_joint_keys("cable_stiffness_n_per_mm = 5.0"),
+        "hand.cable_stiffness_n_per_mm",
+        "is used only with actuation = \"elastic_cable\"",
+    );
+    rejects(
+        "zero_cable_stiffness",
+        &with_joint_keys("actuation = \"elastic_cable\"\ncable_stiffness_n_per_mm = 0.0"),
+        "hand.cable_stiffness_n_per_mm",
+        "must be greater than zero",
+    );
+}
+
+#[test]
+fn springs_that_overpower_the_cable_say_so_with_the_numbers() {
+    // Not a file error but a typed outcome: the static model reports it, the pull refuses.
+    let path = write(
+        "overpowering",
+        &with_joint_keys("joint_stiffness_nmm_per_rad = [2000.0, 1000.0]"),
+    );
+    let (code, out, err) = common::handrig(&["static", "--no-weakest", path.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("the fingers do not reach the object") && out.contains("θ_1 = 6.30°"),
+        "{out}"
+    );
+    let (code, _, err) = common::handrig(&["pull", "--no-record", path.to_str().unwrap()]);
+    assert_ne!(code, 0);
+    assert!(err.contains("the fingers do not reach the object"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+}

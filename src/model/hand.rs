@@ -62,6 +62,9 @@ impl Joint {
     /// The spring's torque on the joint at angle `theta_rad`, −k (θ − θ_0) (N·m, flexion
     /// positive).
     pub fn spring_torque_nm(&self, theta_rad: f64) -> f64 {
+        if self.stiffness_nm_per_rad == 0.0 {
+            return 0.0;
+        }
         -self.stiffness_nm_per_rad * (theta_rad - self.rest_angle_rad)
     }
 

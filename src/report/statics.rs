@@ -2,7 +2,7 @@
 //! `handrig static --json`, and one CSV file per curve.
 
 use super::mm;
-use crate::statics::{HoldCurve, StaticAnalysis};
+use crate::statics::{HoldCurve, HoldPoint, PointKind, StaticAnalysis};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -26,6 +26,28 @@ fn curve_json(c: &HoldCurve) -> Value {
             "y_mm": mm(c.points.last().map_or(0.0, |p| p.state.position.y)),
         },
         "events": c.events,
+        "samples": c.points.iter().filter(|p| p.kind != PointKind::Event).map(point_json).collect::<Vec<_>>(),
+    })
+}
+
+/// One point of a curve with the fingers' own state: `[left, right]` cable tension (N), spring
+/// torques and stop reactions per joint (N·mm, flexion positive).
+fn point_json(p: &HoldPoint) -> Value {
+    let n = p.state.right.n;
+    let per_joint = |f: &dyn Fn(&crate::statics::FingerConfig) -> &[f64]| -> Value {
+        json!([&f(&p.state.left)[..n], &f(&p.state.right)[..n]]
+            .iter()
+            .map(|v| v.iter().map(|t| t * 1e3).collect::<Vec<_>>())
+            .collect::<Vec<_>>())
+    };
+    json!({
+        "u_mm": mm(p.u_m),
+        "force_n": p.force_n,
+        "kind": p.kind,
+        "contacts": p.contacts(),
+        "tension_n": [p.state.left.tension_n, p.state.right.tension_n],
+        "spring_torque_nmm": per_joint(&|f| &f.spring_torque),
+        "stop_torque_nmm": per_joint(&|f| &f.stop_torque),
     })
 }
 
@@ -189,7 +211,8 @@ impl StaticAnalysis {
         s
     }
 
-    /// Write one CSV per curve into `dir`: u, F, X, Y, contacts, then θ and F of every phalanx.
+    /// Write one CSV per curve into `dir`: u, F, X, Y, contacts, then θ and F of every phalanx,
+    /// then each finger's cable tension, spring torques and stop reactions (N·mm).
     pub fn write_csv(&self, dir: &Path) -> std::io::Result<Vec<PathBuf>> {
         std::fs::create_dir_all(dir)?;
         let mut out = Vec::new();
@@ -211,6 +234,15 @@ impl StaticAnalysis {
                     let _ = write!(s, ",f_{side}{j}_n");
                 }
             }
+            for side in ["l", "r"] {
+                let _ = write!(s, ",tension_{side}_n");
+                for j in 1..=n {
+                    let _ = write!(s, ",spring_{side}{j}_nmm");
+                }
+                for j in 1..=n {
+                    let _ = write!(s, ",stop_{side}{j}_nmm");
+                }
+            }
             s.push('\n');
             for p in &c.points {
                 let _ = write!(
@@ -223,7 +255,7 @@ impl StaticAnalysis {
                     mm(p.state.position.y),
                     p.palm_reaction_n,
                     p.kind,
-                    p.contacts()
+                    csv_field(&p.contacts().to_string())
                 );
                 for f in [&p.state.left, &p.state.right] {
                     for j in 0..n {
@@ -233,12 +265,31 @@ impl StaticAnalysis {
                         let _ = write!(s, ",{:.9}", f.force[j]);
                     }
                 }
+                for f in [&p.state.left, &p.state.right] {
+                    let _ = write!(s, ",{:.9}", f.tension_n);
+                    for j in 0..n {
+                        let _ = write!(s, ",{:.9}", f.spring_torque[j] * 1e3);
+                    }
+                    for j in 0..n {
+                        let _ = write!(s, ",{:.9}", f.stop_torque[j] * 1e3);
+                    }
+                }
                 s.push('\n');
             }
             std::fs::write(&path, s)?;
             out.push(path);
         }
         Ok(out)
+    }
+}
+
+/// A CSV field, quoted when it holds a comma or a quote (contact labels of ten or more
+/// phalanges).
+fn csv_field(text: &str) -> String {
+    if text.contains([',', '"']) {
+        format!("\"{}\"", text.replace('"', "\"\""))
+    } else {
+        text.to_string()
     }
 }
 

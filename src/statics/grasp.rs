@@ -36,6 +36,16 @@ pub enum NoGrasp {
     NoEquilibrium,
     /// The fingers cannot reach an object of this size on the symmetry axis at all.
     OutOfReach,
+    /// The return springs hold the fingers open against the cable: at no position on the axis
+    /// does a finger touch the object.
+    FingersDoNotReach {
+        /// θ_1 of the finger's rest pose, where the springs balance the cable (rad).
+        proximal_angle_rad: f64,
+        /// θ_N of that pose (rad).
+        distal_angle_rad: f64,
+        /// The least gap between the fingers and the object anywhere on the axis (m).
+        clearance_m: f64,
+    },
 }
 
 impl std::fmt::Display for NoGrasp {
@@ -48,6 +58,17 @@ impl std::fmt::Display for NoGrasp {
             ),
             NoGrasp::NoEquilibrium => write!(f, "no grasp equilibrium"),
             NoGrasp::OutOfReach => write!(f, "the fingers cannot reach the object"),
+            NoGrasp::FingersDoNotReach {
+                proximal_angle_rad,
+                distal_angle_rad,
+                clearance_m,
+            } => write!(
+                f,
+                "the fingers do not reach the object: the return springs balance the cable with the finger at θ_1 = {:.2}°, θ_N = {:.2}°, and it stays at least {:.2} mm from the object anywhere on the symmetry axis",
+                proximal_angle_rad.to_degrees(),
+                distal_angle_rad.to_degrees(),
+                clearance_m * 1e3
+            ),
         }
     }
 }
@@ -112,11 +133,13 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
     let mut prev: Option<HandState> = seed.copied();
     let mut prev2: Option<HandState> = None;
     let mut first_unstable: Option<f64> = None;
+    let mut reach = Reach::default();
     for i in 0..=count {
         let y = (palm + step * i as f64).min(top);
         let cur = model
             .solve(Vec2::new(0.0, y), prev.as_ref(), Policy::MostClosed)
             .ok();
+        reach.see(cur.as_ref());
         let found = match (cur, prev.filter(|_| i > 0)) {
             (Some(s), _) if i == 0 && s.force.y <= 0.0 => Some(palm_grasp(model, &s).ok_or(y)),
             (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y <= 0.0 => {
@@ -139,12 +162,48 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         prev2 = prev.filter(|_| i > 0);
         prev = cur;
     }
+    if let Some(no_reach) = reach.never_touched() {
+        return Err(no_reach);
+    }
     Err(match first_unstable {
         Some(y) => NoGrasp::OnlyUnstable {
             first_unstable_y_m: y,
         },
         None => NoGrasp::NoEquilibrium,
     })
+}
+
+/// Whether the fingers touch the object anywhere on the axis, and how near they come if not.
+#[derive(Default)]
+struct Reach {
+    touched: bool,
+    closest: Option<(f64, HandState)>,
+}
+
+impl Reach {
+    fn see(&mut self, state: Option<&HandState>) {
+        let Some(s) = state else { return };
+        if s.left.set.count() + s.right.set.count() > 0 {
+            self.touched = true;
+            return;
+        }
+        let gap = (0..s.right.n)
+            .map(|j| s.right.gap[j].min(s.left.gap[j]))
+            .fold(f64::INFINITY, f64::min);
+        if self.closest.as_ref().is_none_or(|(g, _)| gap < *g) {
+            self.closest = Some((gap, *s));
+        }
+    }
+
+    /// [`NoGrasp::FingersDoNotReach`] when no solved state touched the object.
+    fn never_touched(&self) -> Option<NoGrasp> {
+        let (gap, s) = self.closest.as_ref().filter(|_| !self.touched)?;
+        Some(NoGrasp::FingersDoNotReach {
+            proximal_angle_rad: s.right.theta[0],
+            distal_angle_rad: s.right.theta[s.right.n - 1],
+            clearance_m: *gap,
+        })
+    }
 }
 
 /// A local minimum of F_c,y > 0 at the sample `p` between `q` and `s`: the minimum refined by
