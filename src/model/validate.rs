@@ -36,6 +36,9 @@ pub(super) struct RawRig {
     depth_mm: Option<Spanned<f64>>,
 }
 
+/// A list of number lists with their spans (`joint_limits_deg = [[min, max], ...]`).
+type SpannedPairs = Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>;
+
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawHand {
@@ -46,7 +49,7 @@ pub(super) struct RawHand {
     pulley_radii_mm: Spanned<Vec<Spanned<f64>>>,
     joint_stiffness_nmm_per_rad: Option<Spanned<Vec<Spanned<f64>>>>,
     joint_rest_angles_deg: Option<Spanned<Vec<Spanned<f64>>>>,
-    joint_limits_deg: Option<Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>>,
+    joint_limits_deg: Option<SpannedPairs>,
     actuation: Option<Spanned<String>>,
     cable_stiffness_n_per_mm: Option<Spanned<f64>>,
 }
@@ -356,7 +359,7 @@ impl Checker<'_> {
     }
 
     /// `joint_limits_deg = [[min, max], ...]`: one pair per joint, min < max, inside (−180°, 180°).
-    fn limits(&mut self, limits: &Spanned<Vec<Spanned<Vec<Spanned<f64>>>>>, hand: &mut Hand) {
+    fn limits(&mut self, limits: &SpannedPairs, hand: &mut Hand) {
         let key = "hand.joint_limits_deg";
         let n = hand.phalanges();
         if limits.get_ref().len() != n {
