@@ -76,12 +76,15 @@ pub struct RigSpec {
     /// slow solver oscillation of the sliding fingers with sub-substeps; its bias is measured in
     /// the README (quasi-static angular speeds are ~0.01 rad/s).
     pub phalanx_damping_per_s: f64,
-    /// Joint limits (rad): the proximal joint [0, max] (the finger cannot fold through the palm),
-    /// the others [distal_min, max].
-    pub joint_max_rad: f64,
-    /// Lower limit of the joints beyond the proximal one (rad): a slight hyperextension
-    /// allowance, so that a straight free phalanx is not pressed against a stop.
-    pub distal_joint_min_rad: f64,
+    /// The stiffness of the cable of a locked actuator ([`Actuation::Locked`]) (N/m): the rig
+    /// takes a locked actuator as an elastic cable this stiff (the limit k → ∞ of
+    /// [`Actuation::ElasticCable`]), its tension computed each step from the joint angles. The
+    /// largest stiffness for which the pull stays stable at the default time step (measured,
+    /// README).
+    ///
+    /// [`Actuation::Locked`]: crate::model::Actuation::Locked
+    /// [`Actuation::ElasticCable`]: crate::model::Actuation::ElasticCable
+    pub locked_cable_stiffness_n_per_m: f64,
     /// Friction coefficient of rolling discs and phalanges (rolling_discs only): high, so that
     /// the discs roll instead of slipping.
     pub disc_friction: f64,
@@ -138,8 +141,7 @@ impl Default for RigSpec {
             density_kg_per_m3: 2700.0,
             depth_m: 10e-3,
             phalanx_damping_per_s: 200.0,
-            joint_max_rad: 170f64.to_radians(),
-            distal_joint_min_rad: -10f64.to_radians(),
+            locked_cable_stiffness_n_per_m: 1e5,
             disc_friction: 1.0,
             start_gap_m: 6.5e-3,
             grasp_max_time_s: 4.0,

@@ -1,6 +1,8 @@
-//! Bodies, joints and colliders of the rig from a [`Hand`], the cable torques, the carriage and
-//! the load cell. One [`RigWorld`] holds the rapier world and the handles into it.
+//! Bodies, joints and colliders of the rig from a [`Hand`], the joint torques (cable and springs,
+//! see [`Drive`]), the carriage and the load cell. One [`RigWorld`] holds the rapier world and the
+//! handles into it.
 
+use super::drive::Drive;
 use crate::math::Vec2;
 use crate::model::{ContactModel, Hand, RigSpec, Side};
 use rapier2d::prelude::*;
@@ -49,6 +51,9 @@ pub struct RigWorld {
     object_colliders: Vec<ColliderHandle>,
     /// The rolling discs (empty for the frictionless model).
     discs: Vec<RigidBodyHandle>,
+    /// The cable and the springs.
+    drive: Drive,
+    /// τ_j of one finger, reused every step (N·m).
     torques: Vec<f64>,
     carriage: Option<(RigidBodyHandle, ImpulseJointHandle)>,
     palm_collider: ColliderHandle,
@@ -130,7 +135,10 @@ impl<'a> Builder<'a> {
         for j in 0..self.n {
             let l = self.hand.phalanx_lengths_m[j] as f32;
             let k = f * self.n + j;
-            phi += pose.map_or(0.0, |p| p[f][j] as f32);
+            let joint = &self.hand.joints[j];
+            // The start pose inside the joint's stops.
+            let theta = pose.map_or(0.0, |p| p[f][j]);
+            phi += theta.clamp(joint.min_rad, joint.max_rad) as f32;
             let (friction, rule) = if self.rolling {
                 (self.spec.disc_friction as f32, CoefficientCombineRule::Max)
             } else {
@@ -152,12 +160,7 @@ impl<'a> Builder<'a> {
                         if self.rolling { 1 << k } else { OBJECT_BIT },
                     )),
             );
-            let lo = if j == 0 {
-                0.0
-            } else {
-                self.spec.distal_joint_min_rad as f32
-            };
-            let hi = self.spec.joint_max_rad as f32;
+            let (lo, hi) = (joint.min_rad as f32, joint.max_rad as f32);
             let limits = match side {
                 Side::Right => [lo, hi],
                 Side::Left => [-hi, -lo],
@@ -267,9 +270,6 @@ impl RigWorld {
             }
         }
         let (object, object_colliders, discs) = b.object(object_start, radius_m);
-        let torques = (0..b.n)
-            .map(|j| hand.pulley_radii_m[j] * hand.cable_tension_n)
-            .collect();
         RigWorld {
             world: b.world,
             n: b.n,
@@ -279,7 +279,8 @@ impl RigWorld {
             object,
             object_colliders,
             discs,
-            torques,
+            drive: Drive::new(hand, spec.locked_cable_stiffness_n_per_m),
+            torques: vec![0.0; b.n],
             carriage: None,
             palm_collider,
         }
@@ -290,11 +291,16 @@ impl RigWorld {
         self.n
     }
 
-    /// The cable: joint j gets τ_j = r_j F_a in flexion, as +τ_j on phalanx j and −τ_j on the
-    /// body before it (the fixed palm for j = 1). rapier keeps user torques until reset.
-    pub fn apply_cable(&mut self) {
+    /// The joint torques from the current joint angles: joint j gets τ_j = r_j T + k_j (θ_0,j − θ_j)
+    /// in flexion ([`Drive`]), as +τ_j on phalanx j and −τ_j on the body before it (the fixed palm
+    /// for j = 1), mirrored for the left finger. rapier keeps user torques until reset and holds
+    /// them over the step's substeps, so this is called before every step.
+    pub fn apply_joint_torques(&mut self) {
         for side in Side::BOTH {
             let (f, s) = (side.index(), side.sign());
+            let angles = self.drive.needs_angles().then(|| self.angles(f));
+            self.drive
+                .joint_torques(f, angles.as_deref(), &mut self.torques);
             for j in 0..self.n {
                 let own = self.torques[j];
                 let next = if j + 1 < self.n {
@@ -307,6 +313,19 @@ impl RigWorld {
                 body.add_torque((s * (own - next)) as f32, true);
             }
         }
+    }
+
+    /// Hold the actuators where the fingers are now (the grasp has settled): an elastic or
+    /// locked cable's tension follows the joint angles from now on. No effect for the constant
+    /// tension.
+    pub fn hold_actuators(&mut self) {
+        let angles = [self.angles(0), self.angles(1)];
+        self.drive.hold([&angles[0], &angles[1]]);
+    }
+
+    /// The cable and the springs, with what they applied last.
+    pub fn drive(&self) -> &Drive {
+        &self.drive
     }
 
     /// Set the body angular damping of every phalanx (1/s).

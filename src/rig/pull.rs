@@ -35,6 +35,11 @@ pub struct RigSample {
     pub carriage: Vec2,
     /// θ_j of [left, right] finger, flexion positive (rad).
     pub angles_rad: [Vec<f64>; 2],
+    /// The cable tension of [left, right] finger in the sample's last step (N).
+    pub cable_tension_n: [f64; 2],
+    /// The return springs' torques of [left, right] finger in the sample's last step, per joint,
+    /// flexion positive (N·m): −k_j (θ_j − θ_0,j) at the angles the step started from.
+    pub spring_torques_nm: [Vec<f64>; 2],
     /// Contacts of [left, right] finger's phalanges at the end of the sample.
     pub contacts: [Vec<PhalanxContact>; 2],
     /// Which phalanges touch (with hysteresis).
@@ -101,6 +106,9 @@ pub struct RigRun {
     pub grasp_contacts: Contacts,
     /// Simulated time of the grasp phase (s).
     pub grasp_time_s: f64,
+    /// s_0 = Σ r_j θ_j of [left, right] finger when an elastic or locked actuator was held, at
+    /// the start of the attach stage (m); `None` for the constant tension.
+    pub cable_held_m: Option<[f64; 2]>,
     /// The load cell's samples, in order.
     pub samples: Vec<RigSample>,
     /// The contact changes, in order (with their time).
@@ -298,7 +306,7 @@ impl<'a> Run<'a> {
     }
 
     fn step(&mut self) {
-        self.rig.apply_cable();
+        self.rig.apply_joint_torques();
         self.rig.step();
         self.steps += 1;
         self.t += self.dt;
@@ -357,10 +365,12 @@ impl<'a> Run<'a> {
         }
     }
 
-    /// The attach stage: no damping on the object, the carriage holds it along W and leaves it
-    /// free across W, steady for `carriage_hold_s`; the touching phalanges are read.
+    /// The attach stage: an elastic or locked actuator holds where the settled grasp put it; no
+    /// damping on the object, the carriage holds it along W and leaves it free across W, steady
+    /// for `carriage_hold_s`; the touching phalanges are read.
     fn attach(&mut self) -> Attached {
         let spec = self.spec;
+        self.rig.hold_actuators();
         self.rig.set_object_damping(0.0);
         self.rig.set_phalanx_damping(spec.phalanx_damping_per_s);
         self.rig.attach_carriage(self.setup.angle_rad);
@@ -503,6 +513,8 @@ impl PullLog {
             object: obj,
             carriage: rig.carriage_position().unwrap_or(obj),
             angles_rad: [rig.angles(0), rig.angles(1)],
+            cable_tension_n: [rig.drive().tension_n(0), rig.drive().tension_n(1)],
+            spring_torques_nm: [0, 1].map(|f| rig.drive().spring_torques_nm(f).to_vec()),
             contacts: [contacts[0].clone(), contacts[1].clone()],
             touching: self.a.touch.touching.clone(),
             palm_force_n,
@@ -567,6 +579,7 @@ impl PullLog {
             equilibrium: self.a.p0,
             grasp_contacts: self.a.grasp_contacts,
             grasp_time_s: self.a.grasp_time_s,
+            cable_held_m: run.rig.drive().held_m(),
             samples: std::mem::take(&mut self.samples),
             events: std::mem::take(&mut self.events),
             end,
