@@ -6,7 +6,7 @@
 mod common;
 
 use handrig::record::mcap::{
-    read_recording, CARRIAGE, CONTACTS, EVENTS, JOINTS, LOAD_CELL, SCENARIO_ATTACHMENT,
+    read_recording, CARRIAGE, CONTACTS, DRIVE, EVENTS, JOINTS, LOAD_CELL, SCENARIO_ATTACHMENT,
     STATIC_CURVE,
 };
 use serde_json::Value;
@@ -46,7 +46,15 @@ fn a_recording_has_every_channel_schema_and_message() {
     assert_eq!(path, dir.join("two_phalanx-w90.mcap"));
     let rec = read_recording(&path).unwrap();
     assert!(rec.has_summary, "summary and index");
-    for topic in [LOAD_CELL, CONTACTS, JOINTS, CARRIAGE, EVENTS, STATIC_CURVE] {
+    for topic in [
+        LOAD_CELL,
+        CONTACTS,
+        JOINTS,
+        DRIVE,
+        CARRIAGE,
+        EVENTS,
+        STATIC_CURVE,
+    ] {
         let (name, enc) = rec
             .schemas
             .get(topic)
@@ -67,8 +75,17 @@ fn a_recording_has_every_channel_schema_and_message() {
         (n as i64 - expected as i64).abs() <= 2,
         "{n} samples, expected about {expected}"
     );
-    for topic in [CONTACTS, JOINTS, CARRIAGE] {
+    for topic in [CONTACTS, JOINTS, DRIVE, CARRIAGE] {
         assert_eq!(rec.topics[topic].len(), n, "{topic}");
+    }
+    // The default hand: the constant cable tension F_a = 22 N, no return springs.
+    for (_, m) in &rec.topics[DRIVE] {
+        for side in ["left", "right"] {
+            assert_eq!(m[format!("{side}_tension_n")], 22.0, "{m}");
+            let springs = m[format!("{side}_spring_nmm")].as_array().unwrap();
+            assert_eq!(springs.len(), 2, "{m}");
+            assert!(springs.iter().all(|t| t == 0.0), "{m}");
+        }
     }
     // The static curve for the same direction and travel, every 0.25 mm plus its events.
     let st = &rec.topics[STATIC_CURVE];

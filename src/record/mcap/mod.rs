@@ -6,6 +6,7 @@
 //! | `/rig/load_cell` | DAQ sample | t, u, v, force along u and v |
 //! | `/rig/contacts` | DAQ sample | per-phalanx contact force, point, touching; palm force |
 //! | `/rig/joints` | DAQ sample | joint angles of both fingers |
+//! | `/rig/drive` | DAQ sample | cable tension and return-spring torques of both fingers |
 //! | `/rig/carriage` | DAQ sample | carriage and object positions |
 //! | `/rig/events` | contact change | u, force, what changed |
 //! | `/static/curve` | static-model point | the static force-displacement curve, logged at t = u / speed |
@@ -36,6 +37,8 @@ pub const LOAD_CELL: &str = "/rig/load_cell";
 pub const CONTACTS: &str = "/rig/contacts";
 /// Topic of the joint angles.
 pub const JOINTS: &str = "/rig/joints";
+/// Topic of the cable tensions and the return springs' torques.
+pub const DRIVE: &str = "/rig/drive";
 /// Topic of the carriage and object positions.
 pub const CARRIAGE: &str = "/rig/carriage";
 /// Topic of the contact changes.
@@ -82,6 +85,16 @@ struct JointsMsg {
 }
 
 #[derive(Serialize)]
+struct DriveMsg {
+    t_s: f64,
+    u_mm: f64,
+    left_tension_n: f64,
+    right_tension_n: f64,
+    left_spring_nmm: Vec<f64>,
+    right_spring_nmm: Vec<f64>,
+}
+
+#[derive(Serialize)]
 struct CarriageMsg {
     t_s: f64,
     carriage_x_mm: f64,
@@ -114,12 +127,14 @@ fn num() -> serde_json::Value {
     json!({"type": "number"})
 }
 
+/// A JSON schema of an object with `props`, every one required.
+fn obj(title: &str, props: serde_json::Value) -> serde_json::Value {
+    let required: Vec<String> = props.as_object().unwrap().keys().cloned().collect();
+    json!({"$schema": "https://json-schema.org/draft/2020-12/schema", "title": title,
+           "type": "object", "properties": props, "required": required})
+}
+
 fn schemas() -> Vec<(&'static str, &'static str, serde_json::Value)> {
-    let obj = |title: &str, props: serde_json::Value| {
-        let required: Vec<String> = props.as_object().unwrap().keys().cloned().collect();
-        json!({"$schema": "https://json-schema.org/draft/2020-12/schema", "title": title,
-               "type": "object", "properties": props, "required": required})
-    };
     vec![
         (
             LOAD_CELL,
@@ -180,6 +195,17 @@ fn schemas() -> Vec<(&'static str, &'static str, serde_json::Value)> {
                 json!({
             "u_mm": num(), "force_n": num(), "x_mm": num(), "y_mm": num(),
             "contacts": {"type": "string"}, "kind": {"type": "string"}}),
+            ),
+        ),
+        (
+            DRIVE,
+            "handrig.Drive",
+            obj(
+                "handrig.Drive",
+                json!({
+            "t_s": num(), "u_mm": num(), "left_tension_n": num(), "right_tension_n": num(),
+            "left_spring_nmm": {"type": "array", "items": num()},
+            "right_spring_nmm": {"type": "array", "items": num()}}),
             ),
         ),
     ]
@@ -389,6 +415,19 @@ impl SampleSink for McapRecorder {
                 u_mm,
                 left_deg: s.angles_rad[0].iter().map(|a| a.to_degrees()).collect(),
                 right_deg: s.angles_rad[1].iter().map(|a| a.to_degrees()).collect(),
+            },
+        )?;
+        let nmm = |f: usize| s.spring_torques_nm[f].iter().map(|t| t * 1e3).collect();
+        self.write(
+            DRIVE,
+            s.t_s,
+            &DriveMsg {
+                t_s: s.t_s,
+                u_mm,
+                left_tension_n: s.cable_tension_n[0],
+                right_tension_n: s.cable_tension_n[1],
+                left_spring_nmm: nmm(0),
+                right_spring_nmm: nmm(1),
             },
         )?;
         self.write(

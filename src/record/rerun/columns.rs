@@ -30,6 +30,9 @@ pub(super) struct Columns {
     force_static: Vec<f64>,
     /// Per phalanx plot entity: its contact force at every sample.
     phalanx_forces: Vec<(String, Vec<f64>)>,
+    /// Per finger and joint plot entity: the cable tension (N) or the spring torque (N·mm) at
+    /// every sample.
+    drive: Vec<(String, Vec<f64>)>,
 }
 
 impl Columns {
@@ -88,6 +91,26 @@ impl Columns {
         for ((_, column), (_, f)) in self.phalanx_forces.iter_mut().zip(forces) {
             column.push(f);
         }
+        let drive = Self::drive_values(s);
+        if self.drive.is_empty() {
+            self.drive = drive.iter().map(|(e, _)| (e.clone(), Vec::new())).collect();
+        }
+        for ((_, column), (_, v)) in self.drive.iter_mut().zip(drive) {
+            column.push(v);
+        }
+    }
+
+    /// The cable tension of each finger (N) and the torque of each joint's spring (N·mm), by
+    /// plot entity.
+    fn drive_values(s: &RigSample) -> Vec<(String, f64)> {
+        let mut out = Vec::new();
+        for (fi, side) in ["L", "R"].into_iter().enumerate() {
+            out.push((format!("plots/cable/{side}"), s.cable_tension_n[fi]));
+            for (j, t) in s.spring_torques_nm[fi].iter().enumerate() {
+                out.push((format!("plots/springs/{side}{}", j + 1), t * 1e3));
+            }
+        }
+        out
     }
 
     /// The two timelines of the samples (or of the static force's samples).
@@ -175,7 +198,8 @@ impl Columns {
         rec.send_columns("rig/contact_forces", times(), arrows.columns(counts)?)
     }
 
-    /// The force plots: load cell, static model, each phalanx's contact force.
+    /// The plots: load cell, static model, each phalanx's contact force, the cable tensions and
+    /// the spring torques.
     fn send_plots(
         &self,
         rec: &RecordingStream,
@@ -189,8 +213,8 @@ impl Columns {
             static_times,
             scalars(&self.force_static)?,
         )?;
-        for (entity, forces) in &self.phalanx_forces {
-            rec.send_columns(entity.as_str(), times(), scalars(forces)?)?;
+        for (entity, values) in self.phalanx_forces.iter().chain(&self.drive) {
+            rec.send_columns(entity.as_str(), times(), scalars(values)?)?;
         }
         Ok(())
     }

@@ -7,7 +7,8 @@
 //!   (logged as −y: Rerun's 2D views point y down);
 //! - `plots/force/rig` and `plots/force/static` (the load cell and the static model's force at
 //!   the same displacement, one plot), `plots/contacts/L1..` (per-phalanx contact forces, like the
-//!   paper's Fig. 8);
+//!   paper's Fig. 8), `plots/cable/L` and `plots/cable/R` (each finger's cable tension, N),
+//!   `plots/springs/L1..` (each joint's return-spring torque, N·mm, flexion positive);
 //! - `meta/status` (static text: complete or not, and why);
 //!
 //! with a blueprint that opens on the 2D rig view beside the two plots.
@@ -61,6 +62,12 @@ fn blueprint() -> Blueprint {
                     .into(),
                 TimeSeriesView::new("Contact forces per phalanx")
                     .with_origin("plots/contacts")
+                    .into(),
+                TimeSeriesView::new("Cable tension (N)")
+                    .with_origin("plots/cable")
+                    .into(),
+                TimeSeriesView::new("Return-spring torques (N·mm)")
+                    .with_origin("plots/springs")
                     .into(),
             ])
             .into(),
@@ -201,7 +208,15 @@ impl RrdRecorder {
                         format!("plots/contacts/{side}{j}"),
                         &SeriesLines::new().with_names([format!("{side}{j}")]),
                     )?;
+                    rec.log_static(
+                        format!("plots/springs/{side}{j}"),
+                        &SeriesLines::new().with_names([format!("{side}{j} spring")]),
+                    )?;
                 }
+                rec.log_static(
+                    format!("plots/cable/{side}"),
+                    &SeriesLines::new().with_names([format!("{side} cable")]),
+                )?;
             }
             rec.log_static(
                 "meta/versions",
@@ -300,19 +315,31 @@ impl RrdRecorder {
         )
     }
 
-    /// The plots of one sample on one stream: load cell, static force, per-phalanx forces.
+    /// The plots of one sample on one stream: load cell, static force, per-phalanx forces, cable
+    /// tensions and spring torques.
     fn log_plots(&self, rec: &RecordingStream, s: &RigSample) -> rerun::RecordingStreamResult<()> {
         rec.log("plots/force/rig", &Scalars::single(s.force_u_n))?;
         if let Some(f) = self.static_curve.as_ref().and_then(|c| c.force_at(s.u_m)) {
             rec.log("plots/force/static", &Scalars::single(f))?;
         }
         for side in Side::BOTH {
-            for (j, c) in s.contacts[side.index()].iter().enumerate() {
+            let (f, letter) = (side.index(), side.letter());
+            for (j, c) in s.contacts[f].iter().enumerate() {
                 rec.log(
-                    format!("plots/contacts/{}{}", side.letter(), j + 1),
+                    format!("plots/contacts/{letter}{}", j + 1),
                     &Scalars::single(c.force_n),
                 )?;
             }
+            for (j, t) in s.spring_torques_nm[f].iter().enumerate() {
+                rec.log(
+                    format!("plots/springs/{letter}{}", j + 1),
+                    &Scalars::single(t * 1e3),
+                )?;
+            }
+            rec.log(
+                format!("plots/cable/{letter}"),
+                &Scalars::single(s.cable_tension_n[f]),
+            )?;
         }
         Ok(())
     }
