@@ -141,7 +141,7 @@ impl Default for RigSpec {
             density_kg_per_m3: 2700.0,
             depth_m: 10e-3,
             phalanx_damping_per_s: 200.0,
-            locked_cable_stiffness_n_per_m: 1e5,
+            locked_cable_stiffness_n_per_m: 2e4,
             disc_friction: 1.0,
             start_gap_m: 6.5e-3,
             grasp_max_time_s: 4.0,
