@@ -1,15 +1,26 @@
 //! The virtual pull-test rig: a rapier2d twin of the paper's Fig. 4 set-up (section 5.2).
 //!
-//! Phalanges are rigid bodies on revolute joints; the constant cable tension reaches joint j as the
-//! torque r_j F_a; the object is either coaxial rolling discs on an axle (as built in the paper's
-//! rig) or one frictionless disc; a kinematic carriage pulls it along W at the scenario's speed,
-//! leaving it free across W, and the load cell reads the prismatic joint's constraint force.
+//! Phalanges are rigid bodies on revolute joints whose limits are the hand's joint stops
+//! ([`Joint`](crate::model::Joint) `min_rad`/`max_rad`, mirrored for the left finger; a start pose
+//! outside them is clamped into them). Before every step each joint j gets the torque
+//! τ_j = r_j T + k_j (θ_0,j − θ_j) from the current relative joint angles ([`drive`]): the return
+//! spring, and the cable at tension T — F_a for the constant-force actuator; for an elastic or
+//! locked actuator F_a until the grasp has settled, then T = max(0, F_a − k (Σ r_j θ_j − s_0)) from
+//! the cable taken up since the attach stage began (a locked actuator is an elastic cable of
+//! [`RigSpec::locked_cable_stiffness_n_per_m`](crate::model::RigSpec::locked_cable_stiffness_n_per_m)).
+//! rapier holds user torques over a step's substeps, so the torques are explicit per step: a
+//! stiff cable or spring is stable only while k r² stays small against the phalanges' inertia over
+//! dt² (measured for the locked cable, README). The object is either coaxial rolling discs on an
+//! axle (as built in the paper's rig) or one frictionless disc; a kinematic carriage pulls it along
+//! W at the scenario's speed, leaving it free across W, and the load cell reads the prismatic
+//! joint's constraint force.
 //!
 //! rapier2d computes in f32; handrig converts to f64 at this boundary.
 //!
 //! | file | what |
 //! |---|---|
-//! | [`build`] | the rapier world from a hand: bodies, joints, colliders, cable, carriage, load cell |
+//! | [`build`] | the rapier world from a hand: bodies, joints and stops, colliders, carriage, load cell |
+//! | [`drive`] | the joint torques each step: the cable law and the return springs |
 //! | [`daq`] | the load cell's sample averaging and the contact hysteresis |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
 
