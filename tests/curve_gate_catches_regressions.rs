@@ -224,3 +224,46 @@ fn kinks_without_contact_data_are_matched_by_position() {
         );
     }
 }
+
+/// A smooth maximum (a stiff cable's peak, no contact change at it): F = 2 − (u − 20 mm)² / (50 mm²)
+/// N, contacts unchanged. Its top within the 0.5 % force tolerance is ±√(0.01 · 50) mm ≈ ±0.71 mm
+/// wide, so a peak 0.6 mm away is the same peak, and one 1.5 mm away is not. A peak at a kink keeps
+/// the 0.5 mm tolerance (`a_kink_moved_by_1_mm_fails` and the shifted-peak mutants above).
+#[test]
+fn a_smooth_maximum_is_located_within_its_top() {
+    let label: Contacts = "L2/R2".parse().unwrap();
+    let smooth = |shift_mm: f64| Curve {
+        source: format!("parabola shifted {shift_mm} mm"),
+        points: (0..=400)
+            .map(|i| {
+                let u_mm = i as f64 * 0.1;
+                let d = u_mm - 20.0 - shift_mm;
+                CurvePoint {
+                    u_m: u_mm * 1e-3,
+                    force_n: 2.0 - d * d / 50.0,
+                    contacts: Some(label),
+                }
+            })
+            .collect(),
+        end_reason: None,
+    };
+    let r = smooth(0.0);
+    let near = compare(&r, &smooth(0.6), &Tolerances::default());
+    let peak = near
+        .checks
+        .iter()
+        .find(|k| k.feature == Feature::PeakPosition)
+        .unwrap();
+    assert!(
+        peak.pass && peak.what.contains("smooth maximum"),
+        "{peak:?}"
+    );
+    assert!((peak.tolerance - 0.7).abs() < 0.05, "{}", peak.tolerance);
+    fails_on(
+        "1.5 mm",
+        &r,
+        &smooth(1.5),
+        Feature::PeakPosition,
+        "smooth maximum",
+    );
+}

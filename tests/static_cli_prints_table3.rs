@@ -87,7 +87,10 @@ fn the_table_shows_the_paper_rows_and_csv_curves_are_written() {
         &header[..8],
         ["u_mm", "v_mm", "force_n", "x_mm", "y_mm", "palm_n", "kind", "contacts"]
     );
-    assert_eq!(header.len(), 8 + 4 * 3);
+    // θ and F per phalanx and finger, then per finger the tension, spring and stop torques.
+    assert_eq!(header.len(), 8 + 4 * 3 + 2 * (1 + 2 * 3));
+    assert_eq!(header[20], "tension_l_n");
+    assert!(header.contains(&"spring_r3_nmm") && header.contains(&"stop_r3_nmm"));
     let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect();

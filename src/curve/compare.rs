@@ -200,7 +200,7 @@ pub fn compare(reference: &Curve, test: &Curve, tol: &Tolerances) -> Comparison 
     let a = Shape::of(reference);
     let b = Shape::of(test);
     let mut checks = Checks::default();
-    let peak_rel = peak_checks(&mut checks, &a, &b, tol);
+    let peak_rel = peak_checks(&mut checks, reference, (&a, &b), tol);
     end_checks(&mut checks, &a, &b, tol);
     let window = a.end_u_m.min(b.end_u_m) - tol.kink_m;
     kink_checks(&mut checks, &a, &b, window, tol);
@@ -236,8 +236,37 @@ pub fn compare(reference: &Curve, test: &Curve, tol: &Tolerances) -> Comparison 
     }
 }
 
-/// The peak's force (relative) and position; returns the relative force difference.
-fn peak_checks(checks: &mut Checks, a: &Shape, b: &Shape, tol: &Tolerances) -> f64 {
+/// How far from its peak the reference stays within the peak-force tolerance (m): the half-width
+/// of its top. Narrow at a peak that is a contact loss (a kink), wide at a smooth maximum, where
+/// the position of the largest force is ill-conditioned (a stiff cable's peak, say).
+fn top_half_width_m(reference: &Curve, a: &Shape, peak_rel: f64) -> f64 {
+    let floor = a.peak_force_n - peak_rel * a.peak_force_n.abs();
+    let p = &reference.points;
+    let Some(i) = p.iter().position(|q| q.u_m == a.peak_u_m) else {
+        return 0.0;
+    };
+    let lo = p[..=i]
+        .iter()
+        .rev()
+        .take_while(|q| q.force_n >= floor)
+        .last();
+    let hi = p[i..].iter().take_while(|q| q.force_n >= floor).last();
+    let (lo, hi) = (
+        lo.map_or(a.peak_u_m, |q| q.u_m),
+        hi.map_or(a.peak_u_m, |q| q.u_m),
+    );
+    (a.peak_u_m - lo).max(hi - a.peak_u_m)
+}
+
+/// The peak's force (relative) and position; returns the relative force difference. The
+/// position's tolerance is `kink_m`, or, at a smooth maximum, the half-width of the reference's
+/// top within the peak-force tolerance ([`top_half_width_m`]).
+fn peak_checks(
+    checks: &mut Checks,
+    reference: &Curve,
+    (a, b): (&Shape, &Shape),
+    tol: &Tolerances,
+) -> f64 {
     let peak_rel = (b.peak_force_n - a.peak_force_n) / a.peak_force_n.abs().max(1e-12);
     checks.push(
         Feature::PeakForce,
@@ -246,12 +275,21 @@ fn peak_checks(checks: &mut Checks, a: &Shape, b: &Shape, tol: &Tolerances) -> f
         Some(peak_rel),
         tol.peak_rel,
     );
+    let top = top_half_width_m(reference, a, tol.peak_rel);
+    let (label, position_tol) = if top > tol.kink_m {
+        (
+            "peak position (mm), smooth maximum: within its top".into(),
+            top,
+        )
+    } else {
+        ("peak position (mm)".into(), tol.kink_m)
+    };
     checks.push_mm(
         Feature::PeakPosition,
-        "peak position (mm)".into(),
+        label,
         Some(a.peak_u_m),
         Some(b.peak_u_m),
-        tol.kink_m,
+        position_tol,
     );
     peak_rel
 }

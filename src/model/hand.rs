@@ -31,6 +31,10 @@ pub struct Hand {
     pub joints: Vec<Joint>,
     /// How the actuator drives the cable.
     pub actuation: Actuation,
+    /// Whether the square tip corner of the distal phalanx can hold the object, as on the rig's
+    /// and most real fingers. False: the paper's model, in which a contact ends at the fingertip
+    /// (Eq. 8, 0 < p < l) and a curve ends there.
+    pub fingertip_corner: bool,
 }
 
 /// One joint's torsion return spring and mechanical stops. Angles are the relative joint angle
@@ -75,11 +79,12 @@ impl Joint {
     }
 }
 
-/// The stiffness with which both halves represent a locked actuator (N/m). A stable grasp is
-/// form-closed when the actuator locks (paper section 7.2), so a rigid lock has no finite F_h:
-/// the static model and the rig both use this stiff cable for the lock, and the README shows
-/// how F_h grows with the stiffness.
-pub const LOCKED_CABLE_STIFFNESS_N_PER_M: f64 = 1e6;
+/// The stiffness with which both halves represent a locked actuator (N/m): 100 N/mm, a short
+/// synthetic tendon. A stable grasp is form-closed when the actuator locks (paper section 7.2),
+/// so a rigid lock has no finite F_h: F_h grows in proportion to the stiffness (README), and
+/// both halves use this one stiff cable for the lock. The rig takes a 1 ms time step for it
+/// ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to)).
+pub const LOCKED_CABLE_STIFFNESS_N_PER_M: f64 = 1e5;
 
 /// How the actuator drives each finger's cable (scenario key `[hand] actuation`).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -136,6 +141,7 @@ impl Hand {
             pulley_radii_m,
             joints,
             actuation: Actuation::ConstantTension,
+            fingertip_corner: false,
         }
     }
 
@@ -199,6 +205,7 @@ impl Hand {
                 })
                 .collect(),
             actuation,
+            fingertip_corner: self.fingertip_corner,
         }
     }
 

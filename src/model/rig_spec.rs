@@ -2,6 +2,7 @@
 //! it runs. Every number the rig uses is a field here or a named constant in `rig`, with its
 //! reason.
 
+use super::hand::{Actuation, Hand, LOCKED_CABLE_STIFFNESS_N_PER_M};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -76,15 +77,11 @@ pub struct RigSpec {
     /// slow solver oscillation of the sliding fingers with sub-substeps; its bias is measured in
     /// the README (quasi-static angular speeds are ~0.01 rad/s).
     pub phalanx_damping_per_s: f64,
-    /// The stiffness of the cable of a locked actuator ([`Actuation::Locked`]) (N/m): the rig
-    /// takes a locked actuator as an elastic cable this stiff (the limit k → ∞ of
-    /// [`Actuation::ElasticCable`]), its tension computed each step from the joint angles. The
-    /// largest stiffness for which the pull stays stable at the default time step (measured,
-    /// README).
-    ///
-    /// [`Actuation::Locked`]: crate::model::Actuation::Locked
-    /// [`Actuation::ElasticCable`]: crate::model::Actuation::ElasticCable
-    pub locked_cable_stiffness_n_per_m: f64,
+    /// A joint counts as on its stop within this angle of it (rad): rapier's limit yields a
+    /// little past a stop under load, and the joint bounces on it between substeps.
+    pub stop_on_rad: f64,
+    /// A joint on its stop leaves it beyond this angle from it (rad).
+    pub stop_off_rad: f64,
     /// Friction coefficient of rolling discs and phalanges (rolling_discs only): high, so that
     /// the discs roll instead of slipping.
     pub disc_friction: f64,
@@ -141,7 +138,8 @@ impl Default for RigSpec {
             density_kg_per_m3: 2700.0,
             depth_m: 10e-3,
             phalanx_damping_per_s: 200.0,
-            locked_cable_stiffness_n_per_m: 2e4,
+            stop_on_rad: 0.05f64.to_radians(),
+            stop_off_rad: 0.2f64.to_radians(),
             disc_friction: 1.0,
             start_gap_m: 6.5e-3,
             grasp_max_time_s: 4.0,
@@ -161,7 +159,27 @@ impl Default for RigSpec {
     }
 }
 
+/// The stiffest held cable (N/m) that the default time steps keep stable: the rig applies the
+/// cable's torque explicitly, once per step, and a stiffer cable oscillates between the fingers
+/// or blows up (measured, README).
+pub const STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M: f64 = 2e4;
+
 impl RigSpec {
+    /// Fit the settings to `hand`: with a held cable stiffer than
+    /// [`STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M`] and no time step given, the default step
+    /// shrinks in proportion to the stiffness (a locked actuator: 1 ms).
+    pub fn fit_to(&mut self, hand: &Hand) {
+        let k = match hand.actuation {
+            Actuation::ConstantTension => return,
+            Actuation::ElasticCable { stiffness_n_per_m } => stiffness_n_per_m,
+            Actuation::Locked => LOCKED_CABLE_STIFFNESS_N_PER_M,
+        };
+        if self.time_step_s.is_none() && k > STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M {
+            let default = self.contact_model.default_time_step_s();
+            self.time_step_s = Some(default * STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M / k);
+        }
+    }
+
     /// The time step in use (s).
     pub fn time_step(&self) -> f64 {
         self.time_step_s

@@ -180,7 +180,8 @@ impl Scenario {
         let object_radius_m = ck.object(&raw.object, &raw.hand, &hand);
         let pull = ck.pull(&raw.pull, hand.finger_length_m());
         let analysis = ck.analysis(&raw.analysis);
-        let rig = ck.rig(&raw.rig);
+        let mut rig = ck.rig(&raw.rig);
+        rig.fit_to(&hand);
         if !ck.problems.is_empty() {
             return Err(invalid(ck.problems));
         }

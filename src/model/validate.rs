@@ -52,6 +52,7 @@ pub(super) struct RawHand {
     joint_limits_deg: Option<SpannedPairs>,
     actuation: Option<Spanned<String>>,
     cable_stiffness_n_per_mm: Option<Spanned<f64>>,
+    fingertip_corner: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -284,6 +285,7 @@ impl Checker<'_> {
             self.joints(h, &mut hand);
         }
         hand.actuation = self.actuation(h);
+        hand.fingertip_corner = h.fingertip_corner.unwrap_or(false);
         hand
     }
 

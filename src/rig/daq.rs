@@ -3,7 +3,7 @@
 //! hysteresis, so that solver noise on a vanishing force gives one contact change, not a flicker).
 
 use super::build::PhalanxContact;
-use crate::model::{ContactSet, Contacts};
+use crate::model::{ContactSet, Contacts, Stops};
 
 /// Sums of the per-step readings since the last sample.
 #[derive(Clone, Copy, Debug, Default)]
@@ -61,7 +61,9 @@ impl Daq {
 }
 
 /// Which phalanges touch the object, `[left, right][phalanx]`, with hysteresis: a phalanx starts
-/// touching above `on_n` and stops below `off_n`.
+/// touching above `on_n` and stops below `off_n`. The same for the joints' stops (on the joint
+/// angles: the stop reaction of rapier's limit constraint alternates between substeps as the
+/// joint bounces on it) and the cables (slack at zero tension, taut again above a threshold).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Touch {
     /// Start-touching threshold (N).
@@ -70,6 +72,15 @@ pub struct Touch {
     pub off_n: f64,
     /// The current flags.
     pub touching: [Vec<bool>; 2],
+    /// Distance from a stop within which a joint counts as on it, and beyond which it leaves
+    /// it (rad).
+    pub stop_on_off_rad: (f64, f64),
+    /// The joints on stops.
+    pub stops: [Stops; 2],
+    /// Tension above which a slack cable counts as taut again (N).
+    pub taut_n: f64,
+    /// The slack cables.
+    pub slack: [bool; 2],
 }
 
 impl Touch {
@@ -80,6 +91,48 @@ impl Touch {
             on_n,
             off_n,
             touching,
+            stop_on_off_rad: (0.0, 0.0),
+            stops: [Stops::NONE; 2],
+            taut_n: 0.0,
+            slack: [false; 2],
+        }
+    }
+
+    /// The same with thresholds for the joints: a joint counts as on a stop within `on_rad` of
+    /// it (or past it: the rig's stops yield a little under load), and leaves it beyond
+    /// `off_rad`; a slack cable is taut again above `taut_n` (N).
+    pub fn with_joint_thresholds(self, on_rad: f64, off_rad: f64, taut_n: f64) -> Touch {
+        Touch {
+            stop_on_off_rad: (on_rad, off_rad),
+            taut_n,
+            ..self
+        }
+    }
+
+    /// Update the stops from the joint angles (`[left, right][joint]`, flexion positive) against
+    /// the joints' `[min, max]` stops, and the slack flags from the cable tensions.
+    pub fn update_joints(
+        &mut self,
+        angles_rad: [&[f64]; 2],
+        limits: &[[f64; 2]],
+        tensions_n: [f64; 2],
+    ) {
+        let (on, off) = self.stop_on_off_rad;
+        for f in 0..2 {
+            let st = &mut self.stops[f];
+            for (j, (&th, &[lo, hi])) in angles_rad[f].iter().zip(limits).enumerate() {
+                let bit = 1u32 << j;
+                let band = |was: bool| if was { off } else { on };
+                let at_lo = th - lo < band(st.at_min.contains(j));
+                let at_hi = hi - th < band(st.at_max.contains(j));
+                st.at_min.0 = (st.at_min.0 & !bit) | if at_lo { bit } else { 0 };
+                st.at_max.0 = (st.at_max.0 & !bit) | if at_hi && !at_lo { bit } else { 0 };
+            }
+            self.slack[f] = if self.slack[f] {
+                tensions_n[f] <= self.taut_n
+            } else {
+                tensions_n[f] <= 0.0
+            };
         }
     }
 
@@ -96,9 +149,10 @@ impl Touch {
         }
     }
 
-    /// The touching phalanges; `palm` when the palm pushes on the object.
+    /// The touching phalanges, the joints on stops and the slack cables; `palm` when the palm
+    /// pushes on the object.
     pub fn contacts(&self, palm: bool) -> Contacts {
-        touching_contacts(&self.touching, palm)
+        touching_contacts(&self.touching, palm).with_joints(self.stops, self.slack)
     }
 
     /// Whether any phalanx touches.

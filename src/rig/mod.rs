@@ -7,10 +7,11 @@
 //! spring, and the cable at tension T — F_a for the constant-force actuator; for an elastic or
 //! locked actuator F_a until the grasp has settled, then T = max(0, F_a − k (Σ r_j θ_j − s_0)) from
 //! the cable taken up since the attach stage began (a locked actuator is an elastic cable of
-//! [`RigSpec::locked_cable_stiffness_n_per_m`](crate::model::RigSpec::locked_cable_stiffness_n_per_m)).
-//! rapier holds user torques over a step's substeps, so the torques are explicit per step: a
-//! stiff cable or spring is stable only while k r² stays small against the phalanges' inertia over
-//! dt² (measured for the locked cable, README). The object is either coaxial rolling discs on an
+//! [`LOCKED_CABLE_STIFFNESS_N_PER_M`](crate::model::LOCKED_CABLE_STIFFNESS_N_PER_M), as in the
+//! static model). rapier holds user torques over a step's substeps, so the torques are explicit
+//! per step: a stiff cable or spring is stable only while k r² stays small against the
+//! phalanges' inertia over dt²; above 20 N/mm the time step shrinks in proportion to the cable's
+//! stiffness ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to), measured in the README). The object is either coaxial rolling discs on an
 //! axle (as built in the paper's rig) or one frictionless disc; a kinematic carriage pulls it along
 //! W at the scenario's speed, leaving it free across W, and the load cell reads the prismatic
 //! joint's constraint force.

@@ -8,7 +8,7 @@ use super::build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 use super::daq::{touching_contacts, Daq, DaqMean, Touch};
 use super::RigError;
 use crate::math::{peak, Vec2};
-use crate::model::{ContactEvent, Contacts, Hand, PullSpec, RigSpec};
+use crate::model::{ContactEvent, Contacts, Hand, PullSpec, RigSpec, Stops};
 use crate::progress::{Progress, Silent, Task};
 use crate::statics::{Policy, StaticModel};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -44,6 +44,13 @@ pub struct RigSample {
     pub contacts: [Vec<PhalanxContact>; 2],
     /// Which phalanges touch (with hysteresis).
     pub touching: [Vec<bool>; 2],
+    /// The stop reactions of [left, right] finger in the sample's last substep, per joint,
+    /// flexion positive (N·m).
+    pub stop_torques_nm: [Vec<f64>; 2],
+    /// Which joints rest on their stops (with hysteresis).
+    pub stops: [Stops; 2],
+    /// Which cables are slack.
+    pub slack: [bool; 2],
     /// Palm force on the object (N).
     pub palm_force_n: f64,
 }
@@ -53,6 +60,7 @@ impl RigSample {
     /// the object: e.g. "L12/R12".
     pub fn contacts(&self) -> Contacts {
         touching_contacts(&self.touching, self.palm_force_n > 0.0)
+            .with_joints(self.stops, self.slack)
     }
 }
 
@@ -380,7 +388,12 @@ impl<'a> Run<'a> {
         }
         let scale = self.setup.hand.force_scale_n();
         let (c0, palm0) = self.rig.contacts();
-        let touch = Touch::new(spec.touch_on_rel * scale, spec.touch_off_rel * scale, &c0);
+        let fa = self.setup.hand.cable_tension_n;
+        let mut touch = Touch::new(spec.touch_on_rel * scale, spec.touch_off_rel * scale, &c0)
+            .with_joint_thresholds(spec.stop_on_rad, spec.stop_off_rad, spec.touch_off_rel * fa);
+        let a0 = [self.rig.angles(0), self.rig.angles(1)];
+        let t0 = [self.rig.drive().tension_n(0), self.rig.drive().tension_n(1)];
+        touch.update_joints([&a0[0], &a0[1]], &joint_limits(self.setup.hand), t0);
         Attached {
             p0: self.rig.object_position(),
             grasp_contacts: touch.contacts(palm0.norm() > 0.0),
@@ -448,6 +461,13 @@ struct PullLog {
     task: Arc<dyn Task>,
     /// Progress shown, in tenths of a millimetre.
     shown: u64,
+    /// `[min, max]` of each joint (rad).
+    limits: Vec<[f64; 2]>,
+}
+
+/// `[min, max]` of each of the hand's joints (rad).
+fn joint_limits(hand: &Hand) -> Vec<[f64; 2]> {
+    hand.joints.iter().map(|j| [j.min_rad, j.max_rad]).collect()
 }
 
 impl PullLog {
@@ -461,6 +481,7 @@ impl PullLog {
             events: Vec::new(),
             released_at: None,
             pull_steps: 0,
+            limits: joint_limits(setup.hand),
             task: setup.progress.start(
                 &format!("pull {:.0}°", angle.to_degrees()),
                 (setup.max_travel_m * 1e4).ceil() as u64,
@@ -492,7 +513,13 @@ impl PullLog {
     ) -> RigSample {
         let obj = rig.object_position();
         let before = self.a.touch.contacts(false);
+        let stop_torques_nm = [rig.stop_torques_nm(0), rig.stop_torques_nm(1)];
+        let tensions = [rig.drive().tension_n(0), rig.drive().tension_n(1)];
+        let angles = [rig.angles(0), rig.angles(1)];
         self.a.touch.update(&contacts);
+        self.a
+            .touch
+            .update_joints([&angles[0], &angles[1]], &self.limits, tensions);
         let after = self.a.touch.contacts(false);
         if before != after {
             self.events.push(ContactEvent {
@@ -512,11 +539,14 @@ impl PullLog {
             force_v_n: mean.force_v_n,
             object: obj,
             carriage: rig.carriage_position().unwrap_or(obj),
-            angles_rad: [rig.angles(0), rig.angles(1)],
+            angles_rad: angles,
             cable_tension_n: [rig.drive().tension_n(0), rig.drive().tension_n(1)],
             spring_torques_nm: [0, 1].map(|f| rig.drive().spring_torques_nm(f).to_vec()),
             contacts: [contacts[0].clone(), contacts[1].clone()],
             touching: self.a.touch.touching.clone(),
+            stop_torques_nm,
+            stops: self.a.touch.stops,
+            slack: self.a.touch.slack,
             palm_force_n,
         }
     }

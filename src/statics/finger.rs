@@ -87,6 +87,12 @@ pub struct FingerConfig {
     pub spring_torque: [f64; MAX_PHALANGES],
     /// T: the cable tension (N).
     pub tension_n: f64,
+    /// The distal phalanx touches with the corner of its square tip (its contact at p = l),
+    /// not its flat face.
+    pub tip: bool,
+    /// For a tip contact: the direction of the contact force on the object, (C − K)/|C − K|
+    /// with K the corner.
+    pub tip_normal: Vec2,
 }
 
 impl FingerConfig {
@@ -105,13 +111,15 @@ impl FingerConfig {
             stop_torque: [0.0; MAX_PHALANGES],
             spring_torque: [0.0; MAX_PHALANGES],
             tension_n: 0.0,
+            tip: false,
+            tip_normal: Vec2::zeros(),
         }
     }
 
     /// The finger's mode: its touching phalanges, its joints on stops, and whether the cable is
     /// slack. A change of mode along a pull is an event.
-    pub fn mode(&self) -> (ContactSet, Stops, bool) {
-        (self.set, self.stops, self.tension_n <= 0.0)
+    pub fn mode(&self) -> (ContactSet, Stops, bool, bool) {
+        (self.set, self.stops, self.tension_n <= 0.0, self.tip)
     }
 
     /// Whether the cable is slack (T = 0).
@@ -133,8 +141,18 @@ impl FingerConfig {
     pub fn force_on_object(&self) -> Vec2 {
         (0..self.n)
             .filter(|&j| self.set.contains(j))
-            .map(|j| self.normal(j) * self.force[j])
+            .map(|j| self.force_direction(j) * self.force[j])
             .fold(Vec2::zeros(), |a, b| a + b)
+    }
+
+    /// The direction of phalanx j's contact force on the object: n_j on the flat face, the
+    /// corner's normal for a tip contact.
+    pub fn force_direction(&self, j: usize) -> Vec2 {
+        if self.tip && j + 1 == self.n {
+            self.tip_normal
+        } else {
+            self.normal(j)
+        }
     }
 
     /// The contact point of phalanx j on its contact surface, J_j + p_j e_j + t n_j (m).
@@ -189,6 +207,11 @@ pub struct FingerSolver {
     n: usize,
     b: f64,
     h: f64,
+    /// t (m).
+    thickness: f64,
+    /// The distal phalanx's square tip corner can hold the object (scenario key
+    /// `fingertip_corner`); otherwise a contact ends at the fingertip (Eq. 8).
+    corner: bool,
     lengths: [f64; MAX_PHALANGES],
     ratios: [f64; MAX_PHALANGES],
     radii: [f64; MAX_PHALANGES],
@@ -210,14 +233,26 @@ pub struct Mode {
     pub set: ContactSet,
     /// The joints on stops.
     pub stops: Stops,
+    /// The distal phalanx touches with its tip corner.
+    pub tip: bool,
 }
 
 impl Mode {
-    /// Touching `set`, no joint on a stop.
+    /// Touching `set` on the flat faces, no joint on a stop.
     pub fn touching(set: ContactSet) -> Mode {
         Mode {
             set,
             stops: Stops::NONE,
+            tip: false,
+        }
+    }
+
+    /// The mode of a solved configuration.
+    pub fn of(cfg: &FingerConfig) -> Mode {
+        Mode {
+            set: cfg.set,
+            stops: cfg.stops,
+            tip: cfg.tip,
         }
     }
 
@@ -248,6 +283,8 @@ impl FingerSolver {
             n,
             b: hand.half_palm_width_m,
             h: hand.thickness_m + radius_m,
+            thickness: hand.thickness_m,
+            corner: hand.fingertip_corner,
             lengths,
             ratios,
             radii,
@@ -382,7 +419,13 @@ impl FingerSolver {
             cfg.joints[k] = joint;
             let d = c - joint;
             let stop = stop_angle(&mode.stops, k, &self.joints[k]);
-            let e = if let (true, None) = (mode.set.contains(k), stop) {
+            let tip = mode.tip && k + 1 == self.n;
+            let e = if tip {
+                let Some(e) = self.tip_pose(c, (joint, phi_prev, e_prev), stop, k, cfg) else {
+                    return false;
+                };
+                e
+            } else if let (true, None) = (mode.set.contains(k), stop) {
                 // Eq. 3 for a touching phalanx (ε = 0): d = p e + (t + r) n with n = R90 e, so
                 // p = sqrt(|d|² − (t + r)²) and e = (p d − (t + r) R90 d) / |d|².
                 let d2 = d.norm_squared();
@@ -417,6 +460,64 @@ impl FingerSolver {
         true
     }
 
+    /// The distal phalanx `k` touching with its tip corner K = J + l e + t n: its angle from
+    /// |C − K| = r (or fixed by its stop, the distance then a residual the contact force must
+    /// zero), the object in the corner's normal cone. Writes θ, φ, p = l, the gap residual (on a
+    /// stop) and the corner's normal into `cfg`; returns e, or `None` when K cannot reach C.
+    fn tip_pose(
+        &self,
+        c: Vec2,
+        (joint, phi_prev, e_prev): (Vec2, f64, Vec2),
+        stop: Option<f64>,
+        k: usize,
+        cfg: &mut FingerConfig,
+    ) -> Option<Vec2> {
+        let (l, t) = (self.lengths[k], self.thickness);
+        let r = self.h - t;
+        let d = c - joint;
+        let rho = l.hypot(t);
+        let alpha = t.atan2(l);
+        let phi = match stop {
+            Some(th) => phi_prev + th,
+            None => {
+                // The circle of K about J meets the circle of radius r about C (cosine rule);
+                // the corner on the far side of C from the contact side.
+                let dn = d.norm();
+                let cos_b = (dn * dn + rho * rho - r * r) / (2.0 * dn * rho);
+                if !(-1.0..=1.0).contains(&cos_b) {
+                    return None;
+                }
+                d.y.atan2(d.x) - cos_b.acos() - alpha
+            }
+        };
+        let e = Vec2::new(phi.cos(), phi.sin());
+        let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
+        cfg.theta[k] = stop.unwrap_or(th);
+        cfg.phi[k] = phi;
+        cfg.p[k] = l;
+        let corner = joint + e * l + Vec2::new(-e.y, e.x) * t;
+        let to_c = c - corner;
+        cfg.tip = true;
+        cfg.tip_normal = to_c / to_c.norm();
+        // The distance residual when a stop fixes the angle (zero otherwise, by construction).
+        cfg.gap[k] = to_c.norm() - r;
+        Some(e)
+    }
+
+    /// The moment arm about joint `k` of phalanx `j`'s unit contact force: e_j·(C − J_k) on
+    /// the flat face (Eq. 6), (K − J_k) × m for the tip corner K with force direction m.
+    fn arm(&self, cfg: &FingerConfig, j: usize, k: usize, c: Vec2, dir: Vec2) -> f64 {
+        if cfg.tip && j + 1 == self.n {
+            let corner =
+                cfg.joints[j] + dir * self.lengths[j] + Vec2::new(-dir.y, dir.x) * self.thickness;
+            let a = corner - cfg.joints[k];
+            let m = cfg.tip_normal;
+            a.x * m.y - a.y * m.x
+        } else {
+            dir.dot(&(c - cfg.joints[k]))
+        }
+    }
+
     /// [`Self::eval`] writing into `cfg` (all of its first N entries); false when impossible.
     fn eval_into(
         &self,
@@ -444,9 +545,18 @@ impl FingerSolver {
             let mut moment = 0.0;
             for j in (k + 1)..n {
                 if mode.set.contains(j) {
-                    moment += cfg.force[j] * dirs[j].dot(&ck);
+                    moment += if cfg.tip && j + 1 == n {
+                        cfg.force[j] * self.arm(cfg, j, k, c, dirs[j])
+                    } else {
+                        cfg.force[j] * dirs[j].dot(&ck)
+                    };
                 }
             }
+            let own_arm = if cfg.tip && k + 1 == n {
+                self.arm(cfg, k, k, c, dirs[k])
+            } else {
+                cfg.p[k]
+            };
             let spring = self.joints[k].spring_torque_nm(cfg.theta[k]);
             cfg.spring_torque[k] = spring;
             let torque = self.ta * self.ratios[k] * factor + spring;
@@ -454,10 +564,13 @@ impl FingerSolver {
             res[k] = 0.0;
             cfg.stop_torque[k] = 0.0;
             match (mode.set.contains(k), stopped) {
-                (true, false) => cfg.force[k] = (torque - moment) / cfg.p[k],
+                (true, false) => {
+                    cfg.force[k] = (torque - moment) / own_arm;
+                    cfg.gap[k] = 0.0;
+                }
                 (true, true) => {
                     cfg.force[k] = x[k] * self.force_scale;
-                    cfg.stop_torque[k] = moment + cfg.force[k] * cfg.p[k] - torque;
+                    cfg.stop_torque[k] = moment + cfg.force[k] * own_arm - torque;
                     // The tangency this phalanx's force must keep.
                     res[k] = cfg.gap[k] / self.total_length;
                     cfg.gap[k] = 0.0;
@@ -592,25 +705,26 @@ impl FingerSolver {
 
     /// All solutions of contact set `set` found without a starting guess: a scan plus Brent for
     /// one free joint, Newton from a grid of seeds for more.
-    fn cold_solutions(&self, c: Vec2, set: ContactSet, out: &mut Vec<FingerConfig>) {
+    fn cold_solutions(&self, c: Vec2, mode: Mode, out: &mut Vec<FingerConfig>) {
+        let set = mode.set;
         let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
         match free.len() {
             0 => {
                 let mut res = [0.0; MAX_PHALANGES];
                 let zeros = [0.0; MAX_PHALANGES];
-                if let Some(cfg) = self.eval(c, Mode::touching(set), &zeros, &mut res) {
+                if let Some(cfg) = self.eval(c, mode, &zeros, &mut res) {
                     out.push(cfg);
                 }
             }
-            1 => self.scan_one_free(c, set, free[0], out),
-            _ => self.seed_grid(c, set, &free, out),
+            1 => self.scan_one_free(c, mode, free[0], out),
+            _ => self.seed_grid(c, mode, &free, out),
         }
     }
 
     /// One free joint `k`: scan its angle, bracket the sign changes of its torque residual
     /// (including those between a valid sample and the edge of the valid range, where a touching
     /// phalanx stops reaching the object), then refine each by Brent.
-    fn scan_one_free(&self, c: Vec2, set: ContactSet, k: usize, out: &mut Vec<FingerConfig>) {
+    fn scan_one_free(&self, c: Vec2, mode: Mode, k: usize, out: &mut Vec<FingerConfig>) {
         let steps = 144;
         let lo = -std::f64::consts::PI * 0.98;
         let hi = std::f64::consts::PI * 0.98;
@@ -618,8 +732,7 @@ impl FingerSolver {
         let mut th2 = [0.0; MAX_PHALANGES];
         let mut resid = |x: f64| -> Option<f64> {
             th2[k] = x;
-            self.eval(c, Mode::touching(set), &th2, &mut r2)
-                .map(|_| r2[k])
+            self.eval(c, mode, &th2, &mut r2).map(|_| r2[k])
         };
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
         let mut prev: (f64, Option<f64>) = (lo, resid(lo));
@@ -651,14 +764,15 @@ impl FingerSolver {
                 continue;
             };
             theta[k] = root;
-            if let Some(cfg) = self.solve_mode(c, Mode::touching(set), &theta) {
+            if let Some(cfg) = self.solve_mode(c, mode, &theta) {
                 out.push(cfg);
             }
         }
     }
 
     /// Several free joints: Newton from a grid of seeds over their angles, duplicates dropped.
-    fn seed_grid(&self, c: Vec2, set: ContactSet, free: &[usize], out: &mut Vec<FingerConfig>) {
+    fn seed_grid(&self, c: Vec2, mode: Mode, free: &[usize], out: &mut Vec<FingerConfig>) {
+        let set = mode.set;
         let m = free.len();
         let per = ((64f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 8);
         let total = per.pow(m as u32);
@@ -672,7 +786,7 @@ impl FingerSolver {
                 rem /= per;
                 theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
             }
-            let Some(cfg) = self.solve_mode(c, Mode::touching(set), &theta) else {
+            let Some(cfg) = self.solve_mode(c, mode, &theta) else {
                 continue;
             };
             let dup = out.iter().any(|o| {
@@ -692,7 +806,15 @@ impl FingerSolver {
     pub fn margin(&self, cfg: &FingerConfig) -> f64 {
         let mut m = cfg.tip().y / self.total_length;
         for j in 0..self.n {
-            if cfg.set.contains(j) {
+            if cfg.tip && j + 1 == self.n {
+                // The object in the corner's normal cone: beyond the tip and above the face.
+                let d = cfg.tip_normal;
+                let (e, nrm) = (cfg.dir(j), cfg.normal(j));
+                m = m
+                    .min(cfg.force[j] / self.force_scale)
+                    .min(d.dot(&e))
+                    .min(d.dot(&nrm));
+            } else if cfg.set.contains(j) {
                 m = m
                     .min(cfg.force[j] / self.force_scale)
                     .min(cfg.p[j] / self.lengths[j])
@@ -757,8 +879,8 @@ impl FingerSolver {
                 return Some(cfg);
             }
             let mode = Mode {
-                set: cfg.set,
                 stops,
+                ..Mode::of(&cfg)
             };
             cfg = self.solve_mode(c, mode, &self.seed(&cfg, mode))?;
         }
@@ -780,6 +902,16 @@ impl FingerSolver {
         (0..count).rev().map(move |rest| ContactSet(fixed | rest))
     }
 
+    /// The modes to try for contact set `set` with the joints `stops` on their stops: the flat
+    /// faces, and, where the tip corner can hold and the distal phalanx touches, its tip.
+    fn modes(&self, set: ContactSet, stops: Stops) -> impl Iterator<Item = Mode> {
+        let tip = self.corner && set.contains(self.n - 1);
+        [false, true]
+            .into_iter()
+            .filter(move |&t| !t || tip)
+            .map(move |tip| Mode { set, stops, tip })
+    }
+
     /// How closed a configuration is, for [`Policy::MostClosed`]: Σ R_j θ_j for the paper's
     /// finger, −U / T_a with springs or an elastic cable (the lowest potential).
     fn closedness(&self, cfg: &FingerConfig) -> f64 {
@@ -798,10 +930,7 @@ impl FingerSolver {
         policy: Policy,
     ) -> Result<FingerConfig, NoFingerEquilibrium> {
         if let (Policy::Continue, Some(h)) = (policy, hint) {
-            let mode = Mode {
-                set: h.set,
-                stops: h.stops,
-            };
+            let mode = Mode::of(h);
             let cfg = self.solve_mode(c, mode, &self.seed(h, mode));
             if let Some(cfg) = cfg.and_then(|cfg| self.settle_stops(c, cfg)) {
                 if self.feasible(&cfg) {
@@ -815,12 +944,10 @@ impl FingerSolver {
         let mut candidates: Vec<FingerConfig> = Vec::new();
         if let Some(h) = hint {
             for set in self.contact_sets() {
-                let mode = Mode {
-                    set,
-                    stops: h.stops,
-                };
-                if let Some(cfg) = self.solve_mode(c, mode, &self.seed(h, mode)) {
-                    candidates.extend(self.settle_stops(c, cfg));
+                for mode in self.modes(set, h.stops) {
+                    if let Some(cfg) = self.solve_mode(c, mode, &self.seed(h, mode)) {
+                        candidates.extend(self.settle_stops(c, cfg));
+                    }
                 }
             }
         }
@@ -832,7 +959,9 @@ impl FingerSolver {
         if cold {
             let mut found = Vec::new();
             for set in self.contact_sets() {
-                self.cold_solutions(c, set, &mut found);
+                for mode in self.modes(set, Stops::NONE) {
+                    self.cold_solutions(c, mode, &mut found);
+                }
             }
             candidates.extend(
                 found

@@ -307,6 +307,11 @@ impl<'a> Walk<'a> {
     fn record_event(&mut self, lo: f64, lo_t: &Tracked, hi: f64, hi_t: &Tracked) {
         let before = self.line.point(lo, lo_t, PointKind::Event);
         let after = self.line.point(hi, hi_t, PointKind::Event);
+        if before.contacts() == after.contacts() {
+            // A change the contact vocabulary does not name (a contact rolling onto the tip
+            // corner): located, but not an event.
+            return;
+        }
         self.events.push(ContactEvent {
             u_m: lo,
             force_n: before.force_n,
