@@ -1,5 +1,6 @@
 //! Benchmarks of the static model (issue targets on the 2-core machine):
-//! (a) one finger-configuration solve, (b) the full Table 3 for both paper hands (< 50 ms),
+//! (a) one finger-configuration solve, (b) the full Table 3 for both paper hands (< 50 ms), and
+//! the same table of the real-finger scenarios (what springs, stops and an elastic cable cost),
 //! (c) the weakest-direction search over 1°..179° (< 1 s).
 
 // criterion's macros generate undocumented public functions.
@@ -65,6 +66,21 @@ fn benches(c: &mut Criterion) {
     // (b) the full Table 3 for both hands
     c.bench_function("b_table3_both_hands", |b| {
         b.iter(|| (table3(black_box(&two)), table3(black_box(&three))))
+    });
+
+    // (b') the same table of the real fingers: springs, a stop, an elastic cable
+    for name in [
+        "two_phalanx_return_springs",
+        "two_phalanx_flexion_stop",
+        "two_phalanx_elastic_cable",
+    ] {
+        let s = scenario(name);
+        c.bench_function(&format!("b_table3_real_fingers/{name}"), |b| {
+            b.iter(|| table3(black_box(&s)))
+        });
+    }
+    c.bench_function("b_table3_real_fingers/two_phalanx", |b| {
+        b.iter(|| table3(black_box(&two)))
     });
 
     // (c) weakest-direction search, 1°..179° plus refinement

@@ -139,6 +139,22 @@ fn return_springs_change_f_h_by_more_than_ten_percent_and_every_joint_balances()
         }
     }
     assert_equilibrium_everywhere(&s.name, &s.hand, &with);
+    // Late in the 90° pull the contact rolls onto the tip corner K = J_2 + l_2 e_2 + t n_2: the
+    // object's surface passes through K, in the corner's normal cone.
+    let tips: Vec<_> = with[2]
+        .points
+        .iter()
+        .filter(|p| p.state.right.tip)
+        .collect();
+    assert!(tips.len() > 5, "the 90° curve reaches the tip corner");
+    for p in tips {
+        let f = &p.state.right;
+        let k =
+            f.joints[1] + f.dir(1) * s.hand.phalanx_lengths_m[1] + f.normal(1) * s.hand.thickness_m;
+        let d = p.state.position - k;
+        assert!((d.norm() - s.object_radius_m).abs() < 1e-9);
+        assert!(d.dot(&f.dir(1)) >= -1e-12 && d.dot(&f.normal(1)) >= -1e-12);
+    }
 }
 
 #[test]

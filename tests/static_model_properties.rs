@@ -26,6 +26,8 @@ fn cases() -> Vec<(String, Hand, f64)> {
     springs.joints[0].stiffness_nm_per_rad = 0.04;
     springs.joints[1].stiffness_nm_per_rad = 0.02;
     springs.joints[1].rest_angle_rad = 20f64.to_radians();
+    // with the tip corner holding, so that the curves reach tip contacts
+    springs.fingertip_corner = true;
     let mut elastic = h2.clone();
     elastic.actuation = Actuation::ElasticCable {
         stiffness_n_per_m: 5e3,
@@ -40,7 +42,11 @@ fn cases() -> Vec<(String, Hand, f64)> {
     vec![
         ("two_phalanx".into(), h2, r2),
         ("three_phalanx".into(), h3, r3),
-        ("two_phalanx with springs".into(), springs, r2),
+        (
+            "two_phalanx with springs and the tip corner".into(),
+            springs,
+            r2,
+        ),
         ("two_phalanx with an elastic cable".into(), elastic, r2),
         (
             "three_phalanx with springs and an elastic cable".into(),
@@ -89,6 +95,7 @@ fn contact_force_is_minus_the_gradient_of_the_work_field() {
         let d = 1e-6 * h.finger_length_m();
         let mut types = BTreeSet::new();
         let mut checked = 0;
+        let mut tips = 0;
         for st in sampled_states(&grasp_model) {
             let v = |dp: Vec2| -> Option<f64> {
                 let s = model
@@ -119,8 +126,12 @@ fn contact_force_is_minus_the_gradient_of_the_work_field() {
             );
             types.insert(st.contacts().to_string());
             checked += 1;
+            tips += usize::from(st.left.tip || st.right.tip);
         }
         assert!(checked >= 20, "{file}: only {checked} positions checked");
+        if file.contains("tip corner") {
+            assert!(tips > 0, "{file}: no tip contact checked");
+        }
         assert!(types.len() >= 4, "{file}: only contact types {types:?}");
     }
 }

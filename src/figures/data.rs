@@ -65,6 +65,10 @@ pub struct FigureData {
     pub trajectories: Vec<Series>,
     /// Fig. 8 per direction: its title and the per-phalanx and resultant forces against u.
     pub fig8: Vec<(String, Vec<Series>)>,
+    /// Per direction, the fingers' own state against u where it is not the paper's: cable
+    /// tensions (N) that change, spring torques and stop reactions (N·mm) that are ever
+    /// non-zero. Empty for the paper's finger.
+    pub joints: Vec<(String, Vec<Series>)>,
     /// Refined F_h (N) against W (degrees).
     pub fh_vs_w: Vec<Series>,
     /// The weakest direction (W degrees, F_h N).
@@ -134,6 +138,7 @@ pub fn figure_data(s: &Scenario, req: &FigureRequest) -> Result<FigureData, Figu
         saddle_mm: saddle.map(|s| (s.position.x * 1e3, s.position.y * 1e3)),
         trajectories: d.trajectories,
         fig8: d.fig8,
+        joints: d.joints,
         fh_vs_w,
         weakest: (w.angle_rad.to_degrees(), w.f_h_refined_n),
         curves: d.curves,
@@ -148,6 +153,7 @@ struct Directions {
     fig5_ends: Vec<(f64, f64)>,
     trajectories: Vec<Series>,
     fig8: Vec<(String, Vec<Series>)>,
+    joints: Vec<(String, Vec<Series>)>,
     curves: Vec<HoldCurve>,
 }
 
@@ -174,7 +180,12 @@ impl Directions {
                 .map(|p| (p.state.position.x * 1e3, p.state.position.y * 1e3))
                 .collect(),
         ));
-        self.fig8.push((label, fig8_series(&c, s.hand.phalanges())));
+        self.fig8
+            .push((label.clone(), fig8_series(&c, s.hand.phalanges())));
+        let joints = joint_series(&c, s.hand.phalanges());
+        if !joints.is_empty() {
+            self.joints.push((label, joints));
+        }
         self.curves.push(c);
     }
 }
@@ -198,6 +209,35 @@ fn fig8_series(c: &HoldCurve, n: usize) -> Vec<Series> {
         "resultant along the pull (F)".into(),
         c.points.iter().map(|p| (p.u_m * 1e3, p.force_n)).collect(),
     ));
+    series
+}
+
+/// The fingers' own state along one curve: each cable tension that changes (N), each spring
+/// torque and stop reaction that is ever non-zero (N·mm, flexion positive).
+fn joint_series(c: &HoldCurve, n: usize) -> Vec<Series> {
+    let mut series: Vec<Series> = Vec::new();
+    let mut add = |name: String, value: &dyn Fn(&crate::statics::HoldPoint) -> f64, keep: bool| {
+        let pts: Vec<(f64, f64)> = c.points.iter().map(|p| (p.u_m * 1e3, value(p))).collect();
+        if keep || pts.iter().any(|&(_, v)| v != 0.0) {
+            series.push((name, pts));
+        }
+    };
+    for side in crate::model::Side::BOTH {
+        let l = side.letter();
+        let tension = |p: &crate::statics::HoldPoint| p.state.finger(side).tension_n;
+        let t0 = c.points.first().map_or(0.0, tension);
+        if c.points.iter().any(|p| tension(p) != t0) {
+            add(format!("{l} cable tension (N)"), &tension, true);
+        }
+        for j in 0..n {
+            let spring =
+                move |p: &crate::statics::HoldPoint| p.state.finger(side).spring_torque[j] * 1e3;
+            add(format!("{l}{} spring (N·mm)", j + 1), &spring, false);
+            let stop =
+                move |p: &crate::statics::HoldPoint| p.state.finger(side).stop_torque[j] * 1e3;
+            add(format!("{l}{} stop (N·mm)", j + 1), &stop, false);
+        }
+    }
     series
 }
 

@@ -380,6 +380,7 @@ enum Kind {
     Fig6,
     Fig7,
     Fig8(usize),
+    Joints(usize),
     Fig9,
     FhVsW,
 }
@@ -424,6 +425,17 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &FigureData, k: &K
                 &format!("Fig. 8 — {name}: contact forces, {title}"),
                 "displacement u (mm)",
                 "force (N)",
+                series,
+                &[],
+            )
+        }
+        Kind::Joints(i) => {
+            let (title, series) = &d.joints[*i];
+            line_chart(
+                root,
+                &format!("{name}: cable and joints, {title}"),
+                "displacement u (mm)",
+                "tension (N), torque (N·mm)",
                 series,
                 &[],
             )
@@ -485,6 +497,10 @@ pub fn write_figures(d: &FigureData, out: &Path) -> Result<Vec<PathBuf>, FigureE
     for i in 0..d.fig8.len() {
         let stem = format!("{s}-fig8-{}", d.fig8[i].0.replace([' ', '=', '°'], ""));
         files.extend(render(out, &stem, d, &Kind::Fig8(i))?);
+    }
+    for i in 0..d.joints.len() {
+        let stem = format!("{s}-joints-{}", d.joints[i].0.replace([' ', '=', '°'], ""));
+        files.extend(render(out, &stem, d, &Kind::Joints(i))?);
     }
     files.extend(render(out, &format!("{s}-fig9"), d, &Kind::Fig9)?);
     files.extend(render(out, &format!("{s}-fh-vs-w"), d, &Kind::FhVsW)?);

@@ -590,7 +590,7 @@ impl FingerSolver {
         true
     }
 
-    /// Solve `mode` by damped Newton from `seed` (the unknowns of [`Self::eval`]: angles of free
+    /// Solve `mode` by damped Newton from `seed` (the unknowns of `eval`: angles of free
     /// joints, scaled forces of touching phalanges on stops; other entries are ignored). No
     /// feasibility check.
     pub fn solve_mode(
