@@ -15,6 +15,7 @@
 //! | curves | [`curve`] | one curve type, its shape, the comparison of two |
 //! | files | [`record`] | MCAP and Rerun recordings behind one trait; curves from files |
 //! | orchestration | [`pulltest`] | rig + static curve + comparison + recording, per direction |
+//! | design sweeps | [`sweep`] | the static model over many designs, streamed to Parquet, sharded |
 //! | output | [`report`], [`figures`] | tables, JSON and CSV; the paper's figures |
 //!
 //! The command line (`src/main.rs`, `src/cli/`) only parses, calls these and maps errors to exit
@@ -50,6 +51,7 @@ pub mod record;
 pub mod report;
 pub mod rig;
 pub mod statics;
+pub mod sweep;
 
 pub use curve::{compare, Comparison, Curve, Tolerances};
 pub use math::Vec2;

@@ -8,6 +8,12 @@ use std::sync::Arc;
 pub trait Progress: Send + Sync {
     /// A task of `total` units starts.
     fn start(&self, task: &str, total: u64) -> Arc<dyn Task>;
+
+    /// A task of `total` items whose rate and remaining time matter (a sweep's designs); shown
+    /// like any task unless the display overrides it.
+    fn start_items(&self, task: &str, total: u64) -> Arc<dyn Task> {
+        self.start(task, total)
+    }
 }
 
 /// One running task.

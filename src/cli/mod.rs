@@ -6,6 +6,7 @@ mod compare;
 mod figures;
 mod pull;
 mod statics;
+mod sweep;
 
 use anyhow::{bail, Result};
 use clap::{Args, FromArgMatches, Parser, Subcommand};
@@ -42,6 +43,9 @@ enum Command {
     /// file (u_mm, force_n[, contacts]), a recording X.mcap (its load cell) or X.mcap#static (the
     /// static curve stored in it). Exits 1 when they differ beyond the tolerances.
     Compare(compare::CompareArgs),
+    /// Design sweeps: the static model (Q_grasp, r_min, r_max, F_h per direction, Q_hold) over
+    /// the designs of a sweep file, one Parquet row per design; sharded and resumable.
+    Sweep(sweep::SweepArgs),
 }
 
 /// Run the parsed command line; without a command, the pull test's defaults.
@@ -57,6 +61,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Figures(a) => figures::run(&a, progress),
         Command::Check(a) => check::run(&a),
         Command::Compare(a) => compare::run(&a),
+        Command::Sweep(a) => sweep::run(&a, progress),
     }
 }
 

@@ -8,6 +8,8 @@ pub mod rig_spec;
 pub mod scenario;
 mod validate;
 
+pub use validate::{problem_at, syntax_problem};
+
 pub use contacts::{
     BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side, Stops,
 };

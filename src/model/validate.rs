@@ -131,15 +131,7 @@ impl<'a> Checker<'a> {
 
 impl Checker<'_> {
     fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
-        let (line, column) = line_col(self.src, span.start);
-        let value = self.src.get(span.clone()).unwrap_or("").trim().to_string();
-        self.problems.push(Problem {
-            line,
-            column,
-            key: key.to_string(),
-            value,
-            rule: rule.into(),
-        });
+        self.problems.push(problem_at(self.src, span, key, rule));
     }
 
     /// A finite, strictly positive number no larger than a physical bound for its unit.
@@ -188,8 +180,22 @@ fn max_for(key: &str) -> f64 {
     }
 }
 
-/// The one problem of text that is not TOML or does not have the scenario's keys and types.
-pub(super) fn syntax_problem(text: &str, e: &toml::de::Error) -> Problem {
+/// A problem at byte range `span` of `src`: its line, column and the value written there.
+pub fn problem_at(src: &str, span: Range<usize>, key: &str, rule: impl Into<String>) -> Problem {
+    let (line, column) = line_col(src, span.start);
+    let value = src.get(span).unwrap_or("").trim().to_string();
+    Problem {
+        line,
+        column,
+        key: key.to_string(),
+        value,
+        rule: rule.into(),
+    }
+}
+
+/// The one problem of TOML text that is not TOML or does not have its format's keys and types
+/// (a scenario's or a sweep's).
+pub fn syntax_problem(text: &str, e: &toml::de::Error) -> Problem {
     let span = e.span().unwrap_or(0..0);
     let (line, column) = line_col(text, span.start);
     let msg = e.message().trim().to_string();

@@ -1,0 +1,96 @@
+//! `handrig sweep`: the static model over the designs of a sweep file, into Parquet parts.
+
+use anyhow::{Context, Result};
+use clap::Args;
+use handrig::progress::SharedProgress;
+use handrig::sweep::{run_sweep, RunRequest, Shard, Sweep, DESIGN_LIMIT};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct SweepArgs {
+    /// The sweep file (TOML): a base scenario and the keys to vary (README "Design sweeps").
+    sweep: PathBuf,
+    /// Folder of the parts [default: sweep-results/<the sweep file's name>].
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Evaluate the designs with design_id % N == K - 1 into part-K-of-N.parquet. `N` alone
+    /// takes K from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX (0-based: K = index + 1).
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Skip the part if it is finished already (it exists under its final name).
+    #[arg(long)]
+    resume: bool,
+    /// Print a JSON summary instead of the text one.
+    #[arg(long)]
+    json: bool,
+    /// Write part-K-of-N.csv besides the Parquet.
+    #[arg(long)]
+    csv: bool,
+    /// Run sweeps of more than 10^7 designs.
+    #[arg(long)]
+    yes: bool,
+    /// Print the scenario file of design ID (as `handrig static` reads it) and exit.
+    #[arg(long, value_name = "ID")]
+    show_design: Option<u64>,
+}
+
+pub fn run(a: &SweepArgs, progress: SharedProgress) -> Result<ExitCode> {
+    let limit = if a.yes { u64::MAX } else { DESIGN_LIMIT };
+    let sweep = Sweep::from_file(&a.sweep, limit)?;
+    if let Some(id) = a.show_design {
+        let total = sweep.design_count();
+        anyhow::ensure!(
+            u128::from(id) < total,
+            "--show-design {id}: the sweep has {total} designs (0 to {})",
+            total - 1
+        );
+        print!("{}", sweep.scenario_text(id));
+        return Ok(ExitCode::SUCCESS);
+    }
+    let shard = match &a.shard {
+        Some(s) => Shard::parse(s, |v| std::env::var(v).ok())?,
+        None => Shard::default(),
+    };
+    let out = a.out.clone().unwrap_or_else(|| {
+        let stem = a.sweep.file_stem().unwrap_or_default();
+        PathBuf::from("sweep-results").join(stem)
+    });
+    let req = RunRequest {
+        out_dir: out,
+        shard,
+        resume: a.resume,
+        csv: a.csv,
+        progress,
+    };
+    let summary =
+        run_sweep(&sweep, &req).with_context(|| format!("sweep {}", a.sweep.display()))?;
+    if a.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else if summary.skipped {
+        eprintln!(
+            "{}: finished already; skipped (--resume)",
+            summary.parquet.display()
+        );
+    } else {
+        let status: Vec<String> = summary
+            .status
+            .iter()
+            .map(|(k, v)| format!("{v} {k}"))
+            .collect();
+        eprintln!(
+            "wrote {}{}: {} of {} designs ({}) in {:.1} s, {:.0} designs/s",
+            summary.parquet.display(),
+            summary
+                .csv
+                .as_ref()
+                .map_or(String::new(), |c| format!(" and {}", c.display())),
+            summary.designs,
+            summary.designs_total,
+            status.join(", "),
+            summary.seconds,
+            summary.designs_per_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,148 @@
+//! One design's numbers: Q_grasp with r_min and r_max (the radius search of `handrig static`),
+//! the refined F_h per direction and Q_hold, and a status; a design that fails is a result with
+//! its reason, never a panic of the sweep.
+
+use super::Sweep;
+use crate::model::Scenario;
+use crate::statics::{find_grasp, hold_summary, radius_search, HoldOptions, NoGrasp, StaticModel};
+
+/// What became of a design.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Evaluated: it grasps the object.
+    Ok,
+    /// The design is not a valid scenario (e.g. a negative length).
+    InvalidDesign,
+    /// No grasp: [`NoGrasp::OnlyUnstable`].
+    NoGraspOnlyUnstable,
+    /// No grasp: [`NoGrasp::NoEquilibrium`].
+    NoGraspNoEquilibrium,
+    /// No grasp: [`NoGrasp::OutOfReach`].
+    NoGraspOutOfReach,
+    /// No grasp: [`NoGrasp::FingersDoNotReach`].
+    NoGraspFingersDoNotReach,
+    /// The static model panicked on it (a bug; please report the design).
+    Panicked,
+}
+
+impl Status {
+    /// The status as written in the `status` column.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::InvalidDesign => "invalid_design",
+            Status::NoGraspOnlyUnstable => "no_grasp_only_unstable",
+            Status::NoGraspNoEquilibrium => "no_grasp_no_equilibrium",
+            Status::NoGraspOutOfReach => "no_grasp_out_of_reach",
+            Status::NoGraspFingersDoNotReach => "no_grasp_fingers_do_not_reach",
+            Status::Panicked => "panicked",
+        }
+    }
+
+    /// The status of a design without a grasp.
+    pub fn of(reason: &NoGrasp) -> Status {
+        match reason {
+            NoGrasp::OnlyUnstable { .. } => Status::NoGraspOnlyUnstable,
+            NoGrasp::NoEquilibrium => Status::NoGraspNoEquilibrium,
+            NoGrasp::OutOfReach => Status::NoGraspOutOfReach,
+            NoGrasp::FingersDoNotReach { .. } => Status::NoGraspFingersDoNotReach,
+        }
+    }
+}
+
+/// The static model's numbers of one scenario, as `handrig static --json` reports them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignMetrics {
+    /// r_min (mm); `None` when the scenario's object has no grasp.
+    pub r_min_mm: Option<f64>,
+    /// r_max (mm).
+    pub r_max_mm: Option<f64>,
+    /// Q_grasp (Eq. 1); 0 without a grasp.
+    pub q_grasp: f64,
+    /// The refined F_h per direction (N); empty without a grasp.
+    pub f_h_refined_n: Vec<f64>,
+    /// min over the directions of the refined F_h / (F_a / L) (the JSON's `q_hold_refined`).
+    pub q_hold: Option<f64>,
+    /// Why the object has no grasp, if it has none.
+    pub no_grasp: Option<NoGrasp>,
+}
+
+/// Grid values in mm as `handrig static --json` writes them: binary noise rounded away.
+fn tidy_mm(m: f64) -> f64 {
+    (m * 1e3 * 1e9).round() / 1e9
+}
+
+/// Q_grasp, r_min, r_max, the refined F_h in `directions_deg` and Q_hold of a scenario: the
+/// same calls, and so the same numbers, as `handrig static` (without the weakest direction).
+pub fn evaluate_scenario(scenario: &Scenario, directions_deg: &[f64]) -> DesignMetrics {
+    let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
+    let grasp = find_grasp(&model);
+    let radii = radius_search(
+        &scenario.hand,
+        scenario.object_radius_m,
+        scenario.analysis.radius_step_m,
+    );
+    let mut out = DesignMetrics {
+        r_min_mm: radii.r_min_m.map(tidy_mm),
+        r_max_mm: radii.r_max_m.map(tidy_mm),
+        q_grasp: radii.q_grasp,
+        f_h_refined_n: Vec::new(),
+        q_hold: None,
+        no_grasp: grasp.as_ref().err().copied(),
+    };
+    if let Ok(g) = &grasp {
+        let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
+        let hold = hold_summary(&model, g, &rad, &HoldOptions::for_scenario(scenario));
+        out.f_h_refined_n = hold.curves.iter().map(|c| c.f_h_refined_n).collect();
+        out.q_hold = Some(hold.q_hold_refined);
+    }
+    out
+}
+
+/// One row of a sweep's output.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignResult {
+    /// The design's index in the sweep's deterministic order.
+    pub design_id: u64,
+    /// Its inputs, in [`Sweep::input_columns`] order.
+    pub inputs: Vec<f64>,
+    /// The numbers; `None` when the design is invalid or panicked.
+    pub metrics: Option<DesignMetrics>,
+    /// What became of it.
+    pub status: Status,
+    /// Why it is not `ok`: the scenario's located problems, the no-grasp reason or the panic.
+    pub error: Option<String>,
+}
+
+impl Sweep {
+    /// Evaluate design `id`.
+    pub fn evaluate(&self, id: u64) -> DesignResult {
+        let inputs = self.inputs(id);
+        let run = std::panic::catch_unwind(|| {
+            let scenario = self.scenario(id)?;
+            Ok::<_, crate::model::ScenarioError>(evaluate_scenario(&scenario, &self.directions_deg))
+        });
+        let (metrics, status, error) = match run {
+            Ok(Ok(m)) => match m.no_grasp {
+                Some(reason) => (Some(m), Status::of(&reason), Some(reason.to_string())),
+                None => (Some(m), Status::Ok, None),
+            },
+            Ok(Err(e)) => (None, Status::InvalidDesign, Some(e.to_string())),
+            Err(panic) => {
+                let what = panic
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| panic.downcast_ref::<String>().cloned())
+                    .unwrap_or_default();
+                (None, Status::Panicked, Some(format!("panicked: {what}")))
+            }
+        };
+        DesignResult {
+            design_id: id,
+            inputs,
+            metrics,
+            status,
+            error,
+        }
+    }
+}

@@ -1,0 +1,436 @@
+//! The sweep file (TOML) and its validation into a [`Sweep`], every problem located like a
+//! scenario's: file, line, column, key, value and rule.
+
+use super::designs::{latin_hypercube, Sampling, Spec, Target, Vary};
+use super::keys::ScenarioKey;
+use super::totals::{is_fraction, FixedTotal, RawFixedTotal};
+use super::{Sweep, SweepError};
+use crate::model::{format_angle, problem_at, syntax_problem, Problem, Scenario};
+use serde::Deserialize;
+use sha2::{Digest, Sha256};
+use std::ops::Range;
+use std::path::Path;
+use toml::Spanned;
+
+/// The most designs a sweep may have unless the caller allows more (`handrig sweep --yes`).
+pub const DESIGN_LIMIT: u64 = 10_000_000;
+
+type Numbers = Spanned<Vec<Spanned<f64>>>;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep {
+    base: Spanned<String>,
+    directions_deg: Option<Numbers>,
+    sampling: Option<Spanned<RawSampling>>,
+    #[serde(default)]
+    vary: Vec<Spanned<RawVary>>,
+    #[serde(default)]
+    fixed_total: Vec<Spanned<RawFixedTotal>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSampling {
+    method: Spanned<String>,
+    samples: Spanned<i64>,
+    seed: Spanned<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawVary {
+    key: Spanned<String>,
+    values: Option<Numbers>,
+    range: Option<Spanned<RawRange>>,
+    sample: Option<Spanned<RawBox>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawRange {
+    from: Spanned<f64>,
+    to: Spanned<f64>,
+    steps: Spanned<i64>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawBox {
+    from: Spanned<f64>,
+    to: Spanned<f64>,
+}
+
+/// Collects the problems of one sweep file.
+pub(super) struct Checker<'a> {
+    src: &'a str,
+    problems: Vec<Problem>,
+}
+
+impl Checker<'_> {
+    /// A problem at `span` of the sweep file.
+    pub(super) fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
+        self.problems.push(problem_at(self.src, span, key, rule));
+    }
+
+    fn finite(&mut self, v: &Spanned<f64>, key: &str) -> f64 {
+        let x = *v.get_ref();
+        if !x.is_finite() {
+            self.push(v.span(), key, "must be a finite number");
+        }
+        x
+    }
+}
+
+/// The sha256 of bytes, as 64 hex digits.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+impl Sweep {
+    /// Read and validate a sweep file; a sweep of more than `max_designs` designs is an error.
+    pub fn from_file(path: &Path, max_designs: u64) -> Result<Sweep, SweepError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|error| SweepError::Io {
+            file: file.clone(),
+            error,
+        })?;
+        let dir = path.parent().unwrap_or(Path::new("."));
+        Sweep::from_str_named(&text, &file, dir, max_designs)
+    }
+
+    /// Parse and validate sweep text; `file` names it in errors, `dir` is the folder `base` is
+    /// relative to. The base scenario is read and validated first.
+    pub fn from_str_named(
+        text: &str,
+        file: &str,
+        dir: &Path,
+        max_designs: u64,
+    ) -> Result<Sweep, SweepError> {
+        let invalid = |problems| SweepError::Invalid {
+            file: file.to_string(),
+            problems,
+        };
+        let raw: RawSweep =
+            toml::from_str(text).map_err(|e| invalid(vec![syntax_problem(text, &e)]))?;
+        let base_path = dir.join(raw.base.get_ref());
+        let base = Scenario::from_file(&base_path).map_err(|error| SweepError::Base {
+            file: file.to_string(),
+            line: problem_at(text, raw.base.span(), "base", "").line,
+            error,
+        })?;
+        let base_doc: toml_edit::DocumentMut = base
+            .text
+            .parse()
+            .expect("a valid scenario is a TOML document");
+        let mut ck = Checker {
+            src: text,
+            problems: Vec::new(),
+        };
+        let directions_deg = ck.directions(&raw.directions_deg, &base);
+        let n = base.hand.phalanges();
+        let totals = ck.fixed_totals(&raw.fixed_total, &base_doc, n);
+        let sampling = ck.sampling(&raw);
+        let varies = ck.varies(&raw.vary, &totals, &base, n);
+        if ck.problems.is_empty() {
+            ck.totals_fit(&raw.fixed_total, &totals, &varies);
+        }
+        if !ck.problems.is_empty() {
+            return Err(invalid(ck.problems));
+        }
+        let samples = sampling.map_or(1, |s| s.samples);
+        let dims = varies
+            .iter()
+            .filter(|v| matches!(v.spec, Spec::Sample { .. }))
+            .count();
+        let mut sweep = Sweep {
+            file: file.to_string(),
+            text: text.to_string(),
+            sha256: sha256_hex(text.as_bytes()),
+            base,
+            base_doc,
+            directions_deg,
+            varies,
+            totals,
+            samples,
+            lhs: Vec::new(),
+        };
+        ck.limit(&raw, &sweep, max_designs);
+        if !ck.problems.is_empty() {
+            return Err(invalid(ck.problems));
+        }
+        let seed = sampling.map_or(0, |s| s.seed);
+        sweep.lhs = latin_hypercube(samples, dims, seed);
+        Ok(sweep)
+    }
+}
+
+impl Checker<'_> {
+    /// `directions_deg`: non-empty, distinct, strictly inside (0°, 180°); the base's by default.
+    fn directions(&mut self, raw: &Option<Numbers>, base: &Scenario) -> Vec<f64> {
+        let Some(list) = raw else {
+            return base.pull.directions_deg.clone();
+        };
+        if list.get_ref().is_empty() {
+            self.push(
+                list.span(),
+                "directions_deg",
+                "must list at least one direction",
+            );
+        }
+        let mut out: Vec<f64> = Vec::new();
+        for (i, d) in list.get_ref().iter().enumerate() {
+            let key = format!("directions_deg[{i}]");
+            let w = self.finite(d, &key);
+            if w.is_finite() && !(w > 0.0 && w < 180.0) {
+                self.push(
+                    d.span(),
+                    &key,
+                    "must lie strictly between 0 and 180 degrees (measured from the palm surface)",
+                );
+            } else if out.iter().any(|o| format_angle(*o) == format_angle(w)) {
+                self.push(d.span(), &key, "is listed twice");
+            }
+            out.push(w);
+        }
+        out
+    }
+
+    /// `[sampling]`: a Latin hypercube of at least one sample, a seed >= 0.
+    fn sampling(&mut self, raw: &RawSweep) -> Option<Sampling> {
+        let sampled = raw.vary.iter().find(|v| v.get_ref().sample.is_some());
+        let Some(s) = &raw.sampling else {
+            if let Some(v) = sampled {
+                let span = v.get_ref().sample.as_ref().unwrap().span();
+                self.push(
+                    span,
+                    "vary.sample",
+                    "needs a [sampling] table (method = \"latin_hypercube\", samples, seed)",
+                );
+            }
+            return None;
+        };
+        let s = s.get_ref();
+        if s.method.get_ref() != "latin_hypercube" {
+            self.push(
+                s.method.span(),
+                "sampling.method",
+                "must be \"latin_hypercube\" (Sobol sequences are not implemented yet)",
+            );
+        }
+        let samples = *s.samples.get_ref();
+        if samples < 1 {
+            self.push(s.samples.span(), "sampling.samples", "must be at least 1");
+        }
+        let seed = *s.seed.get_ref();
+        if seed < 0 {
+            self.push(s.seed.span(), "sampling.seed", "must be >= 0");
+        }
+        if sampled.is_none() {
+            let span = raw.sampling.as_ref().unwrap().span();
+            self.push(
+                span,
+                "sampling",
+                "no [[vary]] entry has `sample = {from, to}`: remove [sampling] or sample a key",
+            );
+        }
+        Some(Sampling {
+            samples: samples.max(1) as u64,
+            seed: seed.max(0) as u64,
+        })
+    }
+
+    /// The design count against the limit.
+    fn limit(&mut self, raw: &RawSweep, sweep: &Sweep, max_designs: u64) {
+        let count = sweep.design_count();
+        if count <= max_designs as u128 {
+            return;
+        }
+        let span = raw.vary.first().map_or(0..0, |v| v.span());
+        self.push(
+            span,
+            "vary",
+            format!(
+                "the sweep has {count} designs ({}), more than the limit of {max_designs}; `handrig sweep --yes` runs it anyway",
+                sweep.count_formula()
+            ),
+        );
+    }
+}
+
+impl Checker<'_> {
+    /// The `[[vary]]` entries: a known key (or a fixed total's fraction), once each, with
+    /// exactly one of `values`, `range`, `sample`.
+    fn varies(
+        &mut self,
+        raw: &[Spanned<RawVary>],
+        totals: &[FixedTotal],
+        base: &Scenario,
+        n: usize,
+    ) -> Vec<Vary> {
+        let mut out: Vec<Vary> = Vec::new();
+        for (i, v) in raw.iter().enumerate() {
+            let v = v.get_ref();
+            let name = v.key.get_ref().clone();
+            let at = format!("vary[{i}].key");
+            let target = match totals
+                .iter()
+                .position(|t| t.fraction.as_deref() == Some(&name))
+            {
+                Some(t) => Some(Target::Fraction(t)),
+                None => match ScenarioKey::parse(&name, n) {
+                    Ok(k) => self.scenario_target(k, v, totals, base, &at),
+                    Err(rule) => {
+                        self.push(v.key.span(), &at, rule);
+                        None
+                    }
+                },
+            };
+            if out.iter().any(|o| o.column == name) {
+                self.push(v.key.span(), &at, "is varied twice");
+            }
+            let spec = self.spec(v, i);
+            if let (Some(target), Some(spec)) = (target, spec) {
+                if let Target::Fraction(_) = target {
+                    self.fraction_in_unit(&spec, v, i);
+                }
+                out.push(Vary {
+                    column: name,
+                    target,
+                    spec,
+                });
+            }
+        }
+        out
+    }
+
+    /// A scenario key as a varied input: not derived by a fixed total, an elastic cable for the
+    /// cable stiffness.
+    fn scenario_target(
+        &mut self,
+        k: ScenarioKey,
+        v: &RawVary,
+        totals: &[FixedTotal],
+        base: &Scenario,
+        at: &str,
+    ) -> Option<Target> {
+        if let Some(t) = totals.iter().find(|t| t.derives(&k)) {
+            self.push(
+                v.key.span(),
+                at,
+                format!(
+                    "is set by the fixed total of {} and cannot vary too",
+                    t.list()
+                ),
+            );
+            return None;
+        }
+        let elastic = matches!(
+            base.hand.actuation,
+            crate::model::Actuation::ElasticCable { .. }
+        );
+        if k.is_cable_stiffness() && !elastic {
+            self.push(v.key.span(), at, "is used only with actuation = \"elastic_cable\": the base scenario has another actuation");
+            return None;
+        }
+        Some(Target::Scenario(k))
+    }
+
+    /// Exactly one of `values`, `range` and `sample`, each valid.
+    fn spec(&mut self, v: &RawVary, i: usize) -> Option<Spec> {
+        let given = [v.values.is_some(), v.range.is_some(), v.sample.is_some()];
+        if given.iter().filter(|g| **g).count() != 1 {
+            self.push(
+                v.key.span(),
+                &format!("vary[{i}]"),
+                "must have exactly one of `values = [...]`, `range = {from, to, steps}`, `sample = {from, to}`",
+            );
+            return None;
+        }
+        if let Some(list) = &v.values {
+            let key = format!("vary[{i}].values");
+            if list.get_ref().is_empty() {
+                self.push(list.span(), &key, "must list at least one value");
+            }
+            let xs: Vec<f64> = list
+                .get_ref()
+                .iter()
+                .enumerate()
+                .map(|(j, x)| self.finite(x, &format!("{key}[{j}]")))
+                .collect();
+            return Some(Spec::Values(xs));
+        }
+        if let Some(r) = &v.range {
+            return self.range(r, i);
+        }
+        let b = v.sample.as_ref()?;
+        let key = format!("vary[{i}].sample");
+        let (from, to) = (
+            self.finite(&b.get_ref().from, &key),
+            self.finite(&b.get_ref().to, &key),
+        );
+        if from >= to {
+            self.push(
+                b.span(),
+                &key,
+                format!("from must be less than to: {from} >= {to}"),
+            );
+        }
+        Some(Spec::Sample { from, to })
+    }
+
+    /// `range = {from, to, steps}`: from < to, at least 2 steps (from and to included).
+    fn range(&mut self, r: &Spanned<RawRange>, i: usize) -> Option<Spec> {
+        let key = format!("vary[{i}].range");
+        let g = r.get_ref();
+        let (from, to) = (self.finite(&g.from, &key), self.finite(&g.to, &key));
+        let steps = *g.steps.get_ref();
+        if from > to {
+            self.push(
+                r.span(),
+                &key,
+                format!("from must not exceed to: {from} > {to}"),
+            );
+        } else if from == to {
+            self.push(
+                r.span(),
+                &key,
+                "from equals to: for one value write `values = [x]`",
+            );
+        }
+        if steps < 2 {
+            self.push(
+                g.steps.span(),
+                &format!("{key}.steps"),
+                "must be at least 2: the range holds `steps` values, from and to included",
+            );
+        }
+        if steps > i64::from(u32::MAX) {
+            self.push(g.steps.span(), &format!("{key}.steps"), "is too large");
+        }
+        let steps = steps.clamp(2, i64::from(u32::MAX)) as usize;
+        Some(Spec::Values(
+            (0..steps)
+                .map(|k| match k {
+                    k if k + 1 == steps => to,
+                    k => from + (to - from) * k as f64 / (steps - 1) as f64,
+                })
+                .collect(),
+        ))
+    }
+
+    /// A fraction's values lie strictly between 0 and 1.
+    fn fraction_in_unit(&mut self, spec: &Spec, v: &RawVary, i: usize) {
+        let (lo, hi) = spec.bounds();
+        if !is_fraction(spec) {
+            self.push(
+                v.key.span(),
+                &format!("vary[{i}]"),
+                format!("a fixed total's fraction must lie strictly between 0 and 1; these values span [{lo}, {hi}]"),
+            );
+        }
+    }
+}

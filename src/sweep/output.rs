@@ -1,0 +1,221 @@
+//! A part of a sweep's output: Parquet (and CSV on request), written one row group per chunk of
+//! designs into a temporary file that is renamed to its final name only when complete.
+
+use super::{DesignResult, Sweep, SweepError};
+use crate::model::format_angle;
+use arrow::array::{ArrayRef, Float64Builder, StringBuilder, UInt64Builder};
+use arrow::datatypes::{DataType, Field, Schema};
+use arrow::record_batch::RecordBatch;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// The metadata key holding the sweep file's sha256.
+pub(super) const SHA_KEY: &str = "handrig.sweep_sha256";
+
+/// The output columns: `design_id`, the inputs, the metrics, `status` and `error`.
+pub(super) fn columns(sweep: &Sweep) -> Vec<String> {
+    let mut c = vec!["design_id".to_string()];
+    c.extend(sweep.input_columns());
+    c.extend(["r_min_mm", "r_max_mm", "q_grasp"].map(String::from));
+    c.extend(
+        sweep
+            .directions_deg
+            .iter()
+            .map(|d| format!("f_h_refined_n_w{}", format_angle(*d))),
+    );
+    c.extend(["q_hold", "status", "error"].map(String::from));
+    c
+}
+
+fn schema(sweep: &Sweep) -> Arc<Schema> {
+    let cols = columns(sweep);
+    let inputs = sweep.input_columns().len();
+    let fields: Vec<Field> = cols
+        .iter()
+        .enumerate()
+        .map(|(i, name)| match name.as_str() {
+            "design_id" => Field::new(name, DataType::UInt64, false),
+            "status" => Field::new(name, DataType::Utf8, false),
+            "error" => Field::new(name, DataType::Utf8, true),
+            _ => Field::new(name, DataType::Float64, i > inputs),
+        })
+        .collect();
+    Arc::new(Schema::new(fields))
+}
+
+/// Each row's numbers after the inputs: r_min, r_max, Q_grasp, F_h per direction, Q_hold.
+fn metric_values(r: &DesignResult, directions: usize) -> Vec<Option<f64>> {
+    let mut v = Vec::with_capacity(directions + 4);
+    match &r.metrics {
+        Some(m) => {
+            v.extend([m.r_min_mm, m.r_max_mm, Some(m.q_grasp)]);
+            v.extend((0..directions).map(|i| m.f_h_refined_n.get(i).copied()));
+            v.push(m.q_hold);
+        }
+        None => v.resize(directions + 4, None),
+    }
+    v
+}
+
+/// A chunk of results as one record batch.
+fn batch(schema: &Arc<Schema>, rows: &[DesignResult], directions: usize) -> RecordBatch {
+    let inputs = rows.first().map_or(0, |r| r.inputs.len());
+    let mut ids = UInt64Builder::with_capacity(rows.len());
+    let mut numbers: Vec<Float64Builder> = (0..inputs + directions + 4)
+        .map(|_| Float64Builder::with_capacity(rows.len()))
+        .collect();
+    let mut status = StringBuilder::new();
+    let mut error = StringBuilder::new();
+    for r in rows {
+        ids.append_value(r.design_id);
+        let values = r.inputs.iter().map(|x| Some(*x));
+        for (b, x) in numbers
+            .iter_mut()
+            .zip(values.chain(metric_values(r, directions)))
+        {
+            b.append_option(x);
+        }
+        status.append_value(r.status.as_str());
+        error.append_option(r.error.as_deref());
+    }
+    let mut cols: Vec<ArrayRef> = vec![Arc::new(ids.finish())];
+    cols.extend(numbers.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
+    cols.push(Arc::new(status.finish()));
+    cols.push(Arc::new(error.finish()));
+    RecordBatch::try_new(schema.clone(), cols).expect("the columns match the schema")
+}
+
+/// One CSV record of a result: empty fields for missing numbers.
+fn csv_record(r: &DesignResult, directions: usize) -> Vec<String> {
+    let num = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:?}"));
+    let mut rec = vec![r.design_id.to_string()];
+    rec.extend(r.inputs.iter().map(|x| num(Some(*x))));
+    rec.extend(metric_values(r, directions).into_iter().map(num));
+    rec.push(r.status.as_str().to_string());
+    rec.push(r.error.clone().unwrap_or_default());
+    rec
+}
+
+/// The temporary name of a file being written: `.<name>.tmp-<pid>` beside it.
+fn temporary(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map_or("part".into(), |n| n.to_string_lossy());
+    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+}
+
+fn output_error(path: &Path, e: impl std::fmt::Display) -> SweepError {
+    SweepError::Output {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    }
+}
+
+/// A part being written.
+pub(super) struct PartWriter {
+    parquet: ArrowWriter<File>,
+    csv: Option<csv::Writer<File>>,
+    schema: Arc<Schema>,
+    directions: usize,
+    /// (temporary, final) names.
+    files: Vec<(PathBuf, PathBuf)>,
+}
+
+impl PartWriter {
+    /// Start `path` (and `csv`, when given) for `sweep`, with `metadata` besides the sweep's.
+    pub(super) fn create(
+        sweep: &Sweep,
+        path: &Path,
+        csv: Option<&Path>,
+        metadata: Vec<(String, String)>,
+    ) -> Result<PartWriter, SweepError> {
+        let schema = schema(sweep);
+        let mut kv = vec![
+            KeyValue::new(
+                "handrig.version".into(),
+                env!("CARGO_PKG_VERSION").to_string(),
+            ),
+            KeyValue::new("handrig.sweep_file".into(), sweep.file.clone()),
+            KeyValue::new("handrig.sweep_toml".into(), sweep.text.clone()),
+            KeyValue::new(SHA_KEY.into(), sweep.sha256.clone()),
+            KeyValue::new("handrig.base_toml".into(), sweep.base.text.clone()),
+        ];
+        kv.extend(metadata.into_iter().map(|(k, v)| KeyValue::new(k, v)));
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_key_value_metadata(Some(kv))
+            .set_created_by(format!("handrig {}", env!("CARGO_PKG_VERSION")))
+            .build();
+        let tmp = temporary(path);
+        let file = File::create(&tmp).map_err(|e| output_error(&tmp, e))?;
+        let parquet = ArrowWriter::try_new(file, schema.clone(), Some(props))
+            .map_err(|e| output_error(&tmp, e))?;
+        let mut files = vec![(tmp, path.to_path_buf())];
+        let csv = match csv {
+            Some(c) => {
+                let tmp = temporary(c);
+                let mut w = csv::Writer::from_path(&tmp).map_err(|e| output_error(&tmp, e))?;
+                w.write_record(columns(sweep))
+                    .map_err(|e| output_error(&tmp, e))?;
+                files.push((tmp, c.to_path_buf()));
+                Some(w)
+            }
+            None => None,
+        };
+        Ok(PartWriter {
+            parquet,
+            csv,
+            schema,
+            directions: sweep.directions_deg.len(),
+            files,
+        })
+    }
+
+    /// Write a chunk of results as one row group (and CSV rows).
+    pub(super) fn write(&mut self, rows: &[DesignResult]) -> Result<(), SweepError> {
+        if rows.is_empty() {
+            return Ok(());
+        }
+        let tmp = &self.files[0].0;
+        let b = batch(&self.schema, rows, self.directions);
+        self.parquet.write(&b).map_err(|e| output_error(tmp, e))?;
+        self.parquet.flush().map_err(|e| output_error(tmp, e))?;
+        if let Some(w) = &mut self.csv {
+            let tmp = &self.files[1].0;
+            for r in rows {
+                w.write_record(csv_record(r, self.directions))
+                    .map_err(|e| output_error(tmp, e))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Close the files and give them their final names.
+    pub(super) fn finish(self) -> Result<(), SweepError> {
+        let tmp = &self.files[0].0;
+        self.parquet.close().map_err(|e| output_error(tmp, e))?;
+        if let Some(mut w) = self.csv {
+            w.flush().map_err(|e| output_error(&self.files[1].0, e))?;
+        }
+        for (tmp, done) in &self.files {
+            std::fs::rename(tmp, done).map_err(|e| output_error(done, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// The sweep sha256 stored in a finished part's metadata.
+pub(super) fn part_sha256(path: &Path) -> Result<Option<String>, SweepError> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let file = File::open(path).map_err(|e| output_error(path, e))?;
+    let reader = SerializedFileReader::new(file).map_err(|e| output_error(path, e))?;
+    let kv = reader.metadata().file_metadata().key_value_metadata();
+    Ok(kv
+        .and_then(|kv| kv.iter().find(|k| k.key == SHA_KEY))
+        .and_then(|k| k.value.clone()))
+}
