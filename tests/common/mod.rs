@@ -71,3 +71,88 @@ pub fn failed_features(checks: &serde_json::Value) -> Vec<String> {
         .filter_map(|c| c["feature"].as_str().map(str::to_string))
         .collect()
 }
+
+/// One cell of a Parquet file read back: numbers by their bits, so that comparisons are exact.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Cell {
+    /// An unsigned integer (`design_id`).
+    Id(u64),
+    /// A float's bits, `None` when null.
+    Bits(Option<u64>),
+    /// A string, `None` when null.
+    Text(Option<String>),
+}
+
+impl Cell {
+    /// The float, if the cell holds one.
+    pub fn f64(&self) -> Option<f64> {
+        match self {
+            Cell::Bits(b) => b.map(f64::from_bits),
+            _ => None,
+        }
+    }
+}
+
+/// A Parquet file read with the `parquet` crate's arrow reader: (column names, rows, key-value
+/// metadata).
+pub fn read_parquet(
+    path: &Path,
+) -> (
+    Vec<String>,
+    Vec<Vec<Cell>>,
+    std::collections::BTreeMap<String, String>,
+) {
+    use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+    let file = std::fs::File::open(path).expect("the Parquet file");
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).expect("a Parquet file");
+    let meta = builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let columns: Vec<String> = builder
+        .schema()
+        .fields()
+        .iter()
+        .map(|f| f.name().clone())
+        .collect();
+    let mut rows = Vec::new();
+    for batch in builder.build().expect("a reader") {
+        let batch = batch.expect("a record batch");
+        for i in 0..batch.num_rows() {
+            let row = batch
+                .columns()
+                .iter()
+                .map(|c| {
+                    if let Some(a) = c.as_any().downcast_ref::<UInt64Array>() {
+                        Cell::Id(a.value(i))
+                    } else if let Some(a) = c.as_any().downcast_ref::<Float64Array>() {
+                        Cell::Bits((!a.is_null(i)).then(|| a.value(i).to_bits()))
+                    } else {
+                        let a = c
+                            .as_any()
+                            .downcast_ref::<StringArray>()
+                            .expect("a string column");
+                        Cell::Text((!a.is_null(i)).then(|| a.value(i).to_string()))
+                    }
+                })
+                .collect();
+            rows.push(row);
+        }
+    }
+    (columns, rows, meta)
+}
+
+/// The absolute path of a file of the crate, e.g. `scenarios/two_phalanx.toml`.
+pub fn crate_file(rel: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(rel)
+        .display()
+        .to_string()
+}

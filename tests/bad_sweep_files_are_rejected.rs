@@ -1,0 +1,138 @@
+//! A bad sweep file is an error located at its file, line and key, with the value and the rule
+//! it breaks, and exit code 2; nothing is evaluated.
+
+mod common;
+
+use common::{crate_file, fresh_dir, handrig};
+
+/// Run a sweep file `body` (after its `base` line, line 1) and return its stderr; the exit code
+/// must be 2.
+fn rejected(tag: &str, body: &str) -> (String, String) {
+    let dir = fresh_dir(&format!("bad-sweep-{tag}"));
+    let file = dir.join("sweep.toml");
+    let text = format!(
+        "base = {:?}\n{body}",
+        crate_file("scenarios/two_phalanx.toml")
+    );
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let (code, _, err) = handrig(&[
+        "sweep",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{tag}: {err}");
+    assert!(!out.exists(), "{tag}: nothing is written");
+    (file.display().to_string(), err)
+}
+
+fn assert_located(tag: &str, body: &str, at: &str, rule: &str) {
+    let (file, err) = rejected(tag, body);
+    let want = format!("{file}:{at}");
+    assert!(err.contains(&want), "{tag}: wanted `{want}` in\n{err}");
+    assert!(err.contains(rule), "{tag}: wanted `{rule}` in\n{err}");
+}
+
+#[test]
+fn unknown_keys_are_located() {
+    assert_located(
+        "unknown-top",
+        "colour = 1\n",
+        "2:1: `colour`",
+        "unknown field `colour`",
+    );
+    assert_located(
+        "unknown-in-vary",
+        "[[vary]]\nkey = \"hand.thickness_mm\"\nvalues = [8.0]\nstep = 2\n",
+        "5:1:",
+        "unknown field `step`",
+    );
+}
+
+#[test]
+fn a_key_that_is_not_in_the_scenario_format_is_located() {
+    assert_located(
+        "no-such-key",
+        "[[vary]]\nkey = \"hand.finger_colour\"\nvalues = [1.0]\n",
+        "3:7: `vary[0].key` = \"hand.finger_colour\"",
+        "is not a numeric key of the scenario format",
+    );
+    assert_located(
+        "index-out-of-range",
+        "[[vary]]\nkey = \"hand.pulley_radii_mm[2]\"\nvalues = [1.0]\n",
+        "3:7: `vary[0].key`",
+        "index 2 is out of range: the base hand has 2 phalanges",
+    );
+    assert_located(
+        "rig-key",
+        "[[vary]]\nkey = \"rig.time_step_ms\"\nvalues = [1.0]\n",
+        "3:7:",
+        "[rig] keys do not change its numbers",
+    );
+}
+
+#[test]
+fn ranges_with_from_above_to_or_zero_steps_are_located() {
+    assert_located(
+        "from-above-to",
+        "[[vary]]\nkey = \"hand.thickness_mm\"\nrange = { from = 9.0, to = 8.0, steps = 3 }\n",
+        "4:9: `vary[0].range`",
+        "from must not exceed to: 9 > 8",
+    );
+    assert_located(
+        "zero-steps",
+        "[[vary]]\nkey = \"hand.thickness_mm\"\nrange = { from = 8.0, to = 9.0, steps = 0 }\n",
+        "4:41: `vary[0].range.steps` = 0",
+        "must be at least 2",
+    );
+    assert_located(
+        "two-kinds",
+        "[[vary]]\nkey = \"hand.thickness_mm\"\nvalues = [8.0]\nrange = { from = 8.0, to = 9.0, steps = 2 }\n",
+        "3:7: `vary[0]`",
+        "exactly one of",
+    );
+}
+
+#[test]
+fn a_fixed_total_smaller_than_its_parts_is_located() {
+    assert_located(
+        "total-too-small",
+        "[[fixed_total]]\nkeys = [\"hand.phalanx_lengths_mm[0]\", \"hand.phalanx_lengths_mm[1]\"]\ntotal = 100.0\n\
+         [[vary]]\nkey = \"hand.phalanx_lengths_mm[0]\"\nvalues = [60.0, 120.0]\n",
+        "4:9: `fixed_total[0].total` = 100.0",
+        "is smaller than its parts",
+    );
+}
+
+#[test]
+fn more_designs_than_the_limit_need_yes() {
+    let body = "[[vary]]\nkey = \"hand.thickness_mm\"\nrange = { from = 5.0, to = 9.0, steps = 4000 }\n\
+                [[vary]]\nkey = \"object.radius_mm\"\nrange = { from = 50.0, to = 70.0, steps = 4000 }\n";
+    assert_located(
+        "too-many",
+        body,
+        "2:1: `vary`",
+        "the sweep has 16000000 designs (4000 × 4000), more than the limit of 10000000",
+    );
+}
+
+#[test]
+fn an_invalid_base_scenario_is_reported_with_its_own_location() {
+    let dir = fresh_dir("bad-sweep-base");
+    let base = dir.join("base.toml");
+    let scenario = common::two_phalanx_with("thickness_mm = 8.5", "thickness_mm = -8.5");
+    std::fs::write(&base, scenario).unwrap();
+    let file = dir.join("sweep.toml");
+    std::fs::write(&file, "base = \"base.toml\"\n").unwrap();
+    let (code, _, err) = handrig(&["sweep", file.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("sweep.toml:1: `base`: the base scenario is invalid"),
+        "{err}"
+    );
+    assert!(
+        err.contains("base.toml:7:16: `hand.thickness_mm` = -8.5"),
+        "{err}"
+    );
+}

@@ -1,0 +1,190 @@
+//! A sweep's row of a design has exactly the numbers `handrig static --json` prints for that
+//! design's scenario; a failing design is a row with its reason; a fixed total keeps its sum.
+
+mod common;
+
+use common::{crate_file, fresh_dir, handrig, handrig_ok, read_parquet, Cell};
+use std::path::Path;
+
+/// The JSON number after the `nth` occurrence of `"key":` in `json`, parsed exactly from its text.
+fn json_number(json: &str, key: &str, nth: usize) -> Option<f64> {
+    let pat = format!("\"{key}\":");
+    let at = json.match_indices(&pat).nth(nth)?.0 + pat.len();
+    let tok: String = json[at..]
+        .chars()
+        .take_while(|c| !matches!(c, ',' | '}' | ']'))
+        .collect();
+    tok.trim().parse().ok()
+}
+
+fn write_sweep(dir: &Path, body: &str) -> String {
+    let text = format!(
+        "base = {:?}\n{body}",
+        crate_file("scenarios/two_phalanx.toml")
+    );
+    let p = dir.join("sweep.toml");
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn each_row_equals_handrig_static_of_its_design_bit_for_bit() {
+    let dir = fresh_dir("sweep-static");
+    let sweep = write_sweep(
+        &dir,
+        "directions_deg = [60.0, 90.0]\n\
+         [[vary]]\nkey = \"hand.pulley_radii_mm[1]\"\nvalues = [4.0, 5.0]\n\
+         [[vary]]\nkey = \"hand.joint_stiffness_nmm_per_rad[0]\"\nvalues = [0.0, 40.0]\n",
+    );
+    let out = dir.join("out");
+    let (ok, _, err) = handrig_ok(&["sweep", &sweep, "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let (cols, rows, meta) = read_parquet(&out.join("part-1-of-1.parquet"));
+    assert_eq!(
+        cols,
+        [
+            "design_id",
+            "hand.pulley_radii_mm[1]",
+            "hand.joint_stiffness_nmm_per_rad[0]",
+            "r_min_mm",
+            "r_max_mm",
+            "q_grasp",
+            "f_h_refined_n_w60",
+            "f_h_refined_n_w90",
+            "q_hold",
+            "status",
+            "error"
+        ]
+    );
+    assert_eq!(rows.len(), 4);
+    assert_eq!(
+        meta["handrig.sweep_toml"],
+        std::fs::read_to_string(&sweep).unwrap()
+    );
+    assert_eq!(meta["handrig.version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(meta["handrig.sweep_sha256"].len(), 64);
+    for (id, row) in rows.iter().enumerate() {
+        assert_eq!(row[0], Cell::Id(id as u64));
+        assert_eq!(
+            row[9],
+            Cell::Text(Some("ok".into())),
+            "design {id}: {row:?}"
+        );
+        let (ok, scenario, err) = handrig_ok(&["sweep", &sweep, "--show-design", &id.to_string()]);
+        assert!(ok, "{err}");
+        let file = dir.join(format!("design-{id}.toml"));
+        std::fs::write(&file, scenario).unwrap();
+        let (ok, json, err) = handrig_ok(&[
+            "static",
+            file.to_str().unwrap(),
+            "--json",
+            "--directions",
+            "60,90",
+            "--no-weakest",
+        ]);
+        assert!(ok, "{err}");
+        let expect = [
+            json_number(&json, "r_min_mm", 0),
+            json_number(&json, "r_max_mm", 0),
+            json_number(&json, "q_grasp", 0),
+            json_number(&json, "f_h_refined_n", 0),
+            json_number(&json, "f_h_refined_n", 1),
+            json_number(&json, "q_hold_refined", 0),
+        ];
+        let got: Vec<Option<f64>> = row[3..9].iter().map(Cell::f64).collect();
+        for (g, e) in got.iter().zip(expect) {
+            assert_eq!(
+                g.map(f64::to_bits),
+                e.map(f64::to_bits),
+                "design {id}: {got:?} vs {json}"
+            );
+        }
+    }
+    // The springs change F_h: the designs differ.
+    assert_ne!(rows[0][7], rows[1][7]);
+}
+
+#[test]
+fn a_failing_design_is_a_row_with_its_reason() {
+    let dir = fresh_dir("sweep-failing");
+    let sweep = write_sweep(
+        &dir,
+        "directions_deg = [90.0]\n\
+         [[vary]]\nkey = \"object.radius_mm\"\nvalues = [65.0, 110.0]\n\
+         [[vary]]\nkey = \"hand.thickness_mm\"\nvalues = [8.5, -1.0]\n",
+    );
+    let out = dir.join("out");
+    let (code, json, err) = handrig(&["sweep", &sweep, "--out", out.to_str().unwrap(), "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(json.contains("\"invalid_design\":2"), "{json}");
+    let (_, rows, _) = read_parquet(&out.join("part-1-of-1.parquet"));
+    let text = |c: &Cell| match c {
+        Cell::Text(t) => t.clone().unwrap_or_default(),
+        _ => panic!("a string cell"),
+    };
+    let status: Vec<String> = rows.iter().map(|r| text(&r[8])).collect();
+    assert_eq!(
+        status,
+        [
+            "ok",
+            "invalid_design",
+            "no_grasp_no_equilibrium",
+            "invalid_design"
+        ]
+    );
+    let error = text(&rows[1][9]);
+    assert!(
+        error.contains("two_phalanx.toml (design 1 of")
+            && error.contains(":7:16: `hand.thickness_mm` = -1.0: must be greater than zero"),
+        "{error}"
+    );
+    assert_eq!(text(&rows[2][9]), "no grasp equilibrium");
+    // No grasp: Q_grasp is 0 and the hold columns are empty; an invalid design has no numbers.
+    assert_eq!(rows[2][5].f64(), Some(0.0));
+    assert_eq!(rows[2][6], Cell::Bits(None));
+    assert!(rows[1][3..8].iter().all(|c| *c == Cell::Bits(None)));
+}
+
+#[test]
+fn a_fixed_total_keeps_its_sum_while_the_split_varies() {
+    let dir = fresh_dir("sweep-total");
+    let sweep = write_sweep(
+        &dir,
+        "directions_deg = [90.0]\n\
+         [[fixed_total]]\nkeys = [\"hand.phalanx_lengths_mm[0]\", \"hand.phalanx_lengths_mm[1]\"]\n\
+         total = 160.0\nfraction = \"l1_over_L\"\n\
+         [[vary]]\nkey = \"l1_over_L\"\nvalues = [0.3, 0.45, 0.6]\n",
+    );
+    let out = dir.join("out");
+    let (ok, _, err) = handrig_ok(&["sweep", &sweep, "--out", out.to_str().unwrap(), "--csv"]);
+    assert!(ok, "{err}");
+    let (cols, rows, _) = read_parquet(&out.join("part-1-of-1.parquet"));
+    assert_eq!(
+        cols[1..4],
+        [
+            "l1_over_L",
+            "hand.phalanx_lengths_mm[0]",
+            "hand.phalanx_lengths_mm[1]"
+        ]
+    );
+    for (id, row) in rows.iter().enumerate() {
+        let (f, l1, l2) = (
+            row[1].f64().unwrap(),
+            row[2].f64().unwrap(),
+            row[3].f64().unwrap(),
+        );
+        assert_eq!(l1, f * 160.0);
+        assert!((l1 + l2 - 160.0).abs() <= 1e-12 * 160.0, "{l1} + {l2}");
+        let (_, scenario, _) = handrig(&["sweep", &sweep, "--show-design", &id.to_string()]);
+        assert!(
+            scenario.contains(&format!("phalanx_lengths_mm = [{l1:?}, {l2:?}]")),
+            "{scenario}"
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("part-1-of-1.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4, "{csv}");
+    assert!(
+        csv.starts_with("design_id,l1_over_L,hand.phalanx_lengths_mm[0]"),
+        "{csv}"
+    );
+}
