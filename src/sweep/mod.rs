@@ -34,7 +34,7 @@
 //!
 //! | file | what |
 //! |---|---|
-//! | [`file`] | the sweep file and its validation |
+//! | [`file`](mod@file) | the sweep file and its validation |
 //! | [`keys`] | the scenario keys a sweep can set, and setting them |
 //! | `totals` | fixed totals with a varying split |
 //! | `designs` | the deterministic design order, the Latin hypercube |
