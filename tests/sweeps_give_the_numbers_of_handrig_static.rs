@@ -188,3 +188,31 @@ fn a_fixed_total_keeps_its_sum_while_the_split_varies() {
         "{csv}"
     );
 }
+
+#[test]
+fn the_shipped_ratio_split_sweep_holds_the_paper_hand_as_design_39() {
+    use handrig::statics::{analyse, StaticRequest};
+    use handrig::sweep::{Status, Sweep, DESIGN_LIMIT};
+    let file = crate_file("sweeps/two_phalanx_ratio_split.toml");
+    let sweep = Sweep::from_file(Path::new(&file), DESIGN_LIMIT).expect("a valid sweep");
+    assert_eq!(sweep.design_count(), 81);
+    assert_eq!(sweep.inputs(39), [0.5, 5.0, 80.0, 80.0]);
+    let row = sweep.evaluate(39);
+    assert_eq!(row.status, Status::Ok);
+    let m = row.metrics.expect("numbers");
+    let paper = analyse(
+        &handrig::Scenario::builtin_default(),
+        &StaticRequest {
+            weakest: false,
+            ..Default::default()
+        },
+    );
+    assert_eq!(m.q_grasp.to_bits(), paper.radii.q_grasp.to_bits());
+    let hold = paper.hold.expect("the paper hand holds");
+    assert_eq!(
+        m.q_hold.map(f64::to_bits),
+        Some(hold.q_hold_refined.to_bits())
+    );
+    let f_h: Vec<f64> = hold.curves.iter().map(|c| c.f_h_refined_n).collect();
+    assert_eq!(m.f_h_refined_n, f_h);
+}
