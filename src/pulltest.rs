@@ -5,7 +5,7 @@
 use crate::curve::{compare, Comparison, Curve, Tolerances};
 use crate::model::{ContactModel, Scenario};
 use crate::progress::{silent, SharedProgress};
-use crate::record::mcap::McapRecorder;
+use crate::record::mcap::{McapRecorder, McapScene};
 use crate::record::{
     read_curve, CurveError, Format, NamedComparison, Outcome, PairOutcome, Published, RecordError,
     Recorder, Recorders, QUASI_STATIC_END_KEY,
@@ -291,7 +291,15 @@ impl<'a> PullTest<'a> {
             return Ok(recorders);
         };
         let stem = self.scenario.curve_stem(angle_deg);
-        let mcap = McapRecorder::create(&dir.join(format!("{stem}.mcap")), self.request.force)?;
+        let scene = McapScene {
+            hand: self.scenario.hand.clone(),
+            radius_m: self.scenario.object_radius_m,
+            angle_rad: angle_deg.to_radians(),
+            depth_m: self.scenario.rig.depth_m,
+            rolling_discs: self.scenario.rig.contact_model == ContactModel::RollingDiscs,
+        };
+        let target = dir.join(format!("{stem}.mcap"));
+        let mcap = McapRecorder::create(&target, self.request.force, &scene)?;
         recorders.0.push(Box::new(mcap));
         if let Some(r) = self.rerun_recorder(dir, &stem, angle_deg)? {
             recorders.0.push(r);

@@ -1,7 +1,9 @@
 //! Ctrl-C (SIGINT) or SIGTERM during a pull: the MCAP recording is finished with the data so far,
 //! marked incomplete, and handrig exits non-zero (130).
 
-use handrig::record::mcap::{read_recording, LOAD_CELL};
+use foxglove::messages::{FrameTransforms, SceneUpdate};
+use foxglove::Decode;
+use handrig::record::mcap::{read_recording, LOAD_CELL, SCENE, SCENE_CONTACTS, TRANSFORMS};
 use std::path::PathBuf;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -60,6 +62,22 @@ fn interrupt_with(signal: &str) {
     let lc = &rec.topics[LOAD_CELL];
     assert!(lc.len() > 10, "{} load-cell samples kept", lc.len());
     assert!(lc.windows(2).all(|w| w[1].0 > w[0].0));
+    // The 3D scene up to the interruption: its geometry, and frames and contacts per sample,
+    // each a whole Foxglove message.
+    assert_eq!(rec.binary[SCENE].len(), 1);
+    SceneUpdate::decode(rec.binary[SCENE][0].1.as_slice()).expect("the fixed geometry");
+    for topic in [TRANSFORMS, SCENE_CONTACTS] {
+        let msgs = &rec.binary[topic];
+        assert_eq!(msgs.len(), lc.len(), "{topic}: one message per sample");
+        assert!(msgs.windows(2).all(|w| w[1].0 > w[0].0), "{topic}");
+    }
+    for (_, b) in &rec.binary[TRANSFORMS] {
+        let m = FrameTransforms::decode(b.as_slice()).expect("whole transforms");
+        assert_eq!(m.transforms.len(), 7);
+    }
+    for (_, b) in &rec.binary[SCENE_CONTACTS] {
+        SceneUpdate::decode(b.as_slice()).expect("whole contacts");
+    }
     let leftovers = std::fs::read_dir(&dir)
         .unwrap()
         .filter_map(|e| e.ok())

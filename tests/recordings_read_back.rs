@@ -152,6 +152,10 @@ fn the_same_scenario_records_the_same_messages() {
     let ra = read_recording(Path::new(a["runs"][0]["recording"].as_str().unwrap())).unwrap();
     let rb = read_recording(Path::new(b["runs"][0]["recording"].as_str().unwrap())).unwrap();
     assert_eq!(ra.topics, rb.topics, "message data differ between two runs");
+    assert_eq!(
+        ra.binary, rb.binary,
+        "3D scene messages differ between two runs"
+    );
     assert_eq!(ra.metadata, rb.metadata);
     assert_eq!(a["runs"][0]["rig"], b["runs"][0]["rig"]);
 }

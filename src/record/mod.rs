@@ -14,7 +14,7 @@ pub mod rerun;
 pub use baseline::{compare_dirs, NamedComparison, PairOutcome};
 pub use curves::{read_curve, read_curve_csv, CurveError, QUASI_STATIC_END_KEY};
 
-use crate::model::ContactEvent;
+use crate::model::{ContactEvent, Side};
 use crate::rig::{RigSample, SampleSink};
 use crate::statics::HoldCurve;
 use std::collections::BTreeMap;
@@ -24,6 +24,35 @@ use std::path::{Path, PathBuf};
 pub const HANDRIG_VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The rapier2d version (from Cargo.lock) recorded with results.
 pub const RAPIER_VERSION: &str = env!("HANDRIG_RAPIER_VERSION");
+
+/// Contact-force arrows in the rig views (Rerun and Foxglove): this many mm per N.
+pub const ARROW_MM_PER_N: f64 = 10.0;
+
+/// The colour of phalanx `j` (0 = proximal) of finger `side`, the same in every view: each
+/// phalanx its own hue, the left finger in blues and greens, the right in reds and oranges, so
+/// that neither a legend nor a symmetric pull can confuse L1 with R1 or L1 with L2.
+pub fn phalanx_rgb(side: Side, j: usize) -> [u8; 3] {
+    const LEFT: [[u8; 3]; 4] = [
+        [31, 119, 180],
+        [44, 160, 44],
+        [23, 190, 207],
+        [148, 103, 189],
+    ];
+    const RIGHT: [[u8; 3]; 4] = [
+        [214, 39, 40],
+        [255, 127, 14],
+        [227, 119, 194],
+        [140, 86, 75],
+    ];
+    let palette = match side {
+        Side::Left => &LEFT,
+        Side::Right => &RIGHT,
+    };
+    let [r, g, b] = palette[j % palette.len()];
+    // Past the palette, darker shades of it.
+    let shade = 1.0 / (1 + j / palette.len()) as f64;
+    [r, g, b].map(|c| (c as f64 * shade).round() as u8)
+}
 
 /// Why a recording could not be written.
 #[derive(Debug, thiserror::Error)]

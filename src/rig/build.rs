@@ -36,6 +36,17 @@ pub struct PhalanxContact {
     pub penetration_m: f64,
 }
 
+/// Where a rigid body is in the rig's plane: its origin (m, world) and its rotation about z
+/// (rad, counter-clockwise). A phalanx's origin is its proximal joint; its body x axis points
+/// along the phalanx for the right finger and against it for the left (mirrored) finger.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyPose {
+    /// The body's origin (m, world).
+    pub position: Vec2,
+    /// The body's rotation (rad).
+    pub angle_rad: f64,
+}
+
 /// The rig's rapier world.
 pub struct RigWorld {
     /// The rapier world (bodies, colliders, joints, integration parameters).
@@ -397,6 +408,20 @@ impl RigWorld {
                 let th = s * d;
                 prev = a;
                 th
+            })
+            .collect()
+    }
+
+    /// Where the phalanx bodies of finger `f` (0 left, 1 right) are, proximal first.
+    pub fn phalanx_poses(&self, f: usize) -> Vec<BodyPose> {
+        self.phalanges[f]
+            .iter()
+            .map(|&h| {
+                let b = &self.world.bodies[h];
+                BodyPose {
+                    position: v2(b.translation()),
+                    angle_rad: b.rotation().angle() as f64,
+                }
             })
             .collect()
     }

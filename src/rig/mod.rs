@@ -30,7 +30,7 @@ pub mod daq;
 pub mod drive;
 pub mod pull;
 
-pub use build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
+pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 pub use daq::{Daq, DaqMean, Touch};
 pub use drive::{held_cable_tension_n, Drive};
 pub use pull::{run_pull, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, SNAP_REASON};

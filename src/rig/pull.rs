@@ -4,7 +4,7 @@
 //! while the load cell is sampled like the rig's 100 Hz DAQ), then **snap and peak** (where the
 //! quasi-static part ends and the largest force before it).
 
-use super::build::{PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
+use super::build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 use super::daq::{touching_contacts, Daq, DaqMean, Touch};
 use super::RigError;
 use crate::math::{peak, Vec2};
@@ -35,6 +35,9 @@ pub struct RigSample {
     pub carriage: Vec2,
     /// θ_j of [left, right] finger, flexion positive (rad).
     pub angles_rad: [Vec<f64>; 2],
+    /// Where the phalanx bodies of [left, right] finger are at the end of the sample, proximal
+    /// first.
+    pub phalanx_poses: [Vec<BodyPose>; 2],
     /// The cable tension of [left, right] finger in the sample's last step (N).
     pub cable_tension_n: [f64; 2],
     /// The return springs' torques of [left, right] finger in the sample's last step, per joint,
@@ -540,6 +543,7 @@ impl PullLog {
             object: obj,
             carriage: rig.carriage_position().unwrap_or(obj),
             angles_rad: angles,
+            phalanx_poses: [rig.phalanx_poses(0), rig.phalanx_poses(1)],
             cable_tension_n: [rig.drive().tension_n(0), rig.drive().tension_n(1)],
             spring_torques_nm: [0, 1].map(|f| rig.drive().spring_torques_nm(f).to_vec()),
             contacts: [contacts[0].clone(), contacts[1].clone()],

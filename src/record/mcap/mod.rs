@@ -11,12 +11,26 @@
 //! | `/rig/events` | contact change | u, force, what changed |
 //! | `/static/curve` | static-model point | the static force-displacement curve, logged at t = u / speed |
 //!
-//! and a metadata record `handrig` with the scenario text, the versions, the settings and
-//! whether the recording is complete.
+//! and, for Foxglove's 3D panel ([`scene`]), three channels of Foxglove's well-known types
+//! (protobuf messages, `protobuf` schemas: Foxglove's own descriptors):
+//!
+//! | topic | type | one message per | content |
+//! |---|---|---|---|
+//! | `/rig/transforms` | `foxglove.FrameTransforms` | DAQ sample | world → palm → each phalanx, world → object and carriage |
+//! | `/rig/scene` | `foxglove.SceneUpdate` | pull (at its first sample) | the fixed geometry, each entity in its frame |
+//! | `/rig/scene/contacts` | `foxglove.SceneUpdate` | DAQ sample | contact points and force arrows |
+//!
+//! The fixed geometry has a topic of its own: a player that seeks shows the last message of each
+//! topic before the new time, and that must be the geometry, not a sample's contacts.
+//!
+//! The file also holds a metadata record `handrig` with the scenario text, the versions, the
+//! settings and whether the recording is complete, and the scenario file as an attachment.
 
 mod read;
+pub mod scene;
 
 pub use read::{read_recording, Recording};
+pub use scene::McapScene;
 
 use super::{publish, temp_path, Format, Outcome, Published, RecordError, Recorder};
 use super::{HANDRIG_VERSION, RAPIER_VERSION};
@@ -45,6 +59,12 @@ pub const CARRIAGE: &str = "/rig/carriage";
 pub const EVENTS: &str = "/rig/events";
 /// Topic of the static model's curve.
 pub const STATIC_CURVE: &str = "/static/curve";
+/// Topic of the 3D scene's frames (`foxglove.FrameTransforms`).
+pub const TRANSFORMS: &str = "/rig/transforms";
+/// Topic of the 3D scene's fixed geometry (`foxglove.SceneUpdate`, once).
+pub const SCENE: &str = "/rig/scene";
+/// Topic of the 3D scene's contacts (`foxglove.SceneUpdate`, per sample).
+pub const SCENE_CONTACTS: &str = "/rig/scene/contacts";
 /// The name of the attachment holding the scenario file, verbatim.
 pub const SCENARIO_ATTACHMENT: &str = "scenario.toml";
 
@@ -224,11 +244,33 @@ pub struct McapRecorder {
     channels: BTreeMap<&'static str, u16>,
     sequence: u32,
     buf: Vec<u8>,
+    scene: McapScene,
+    /// The fixed geometry has been written.
+    scene_sent: bool,
+}
+
+/// Register Foxglove's schema of `T` and a protobuf channel of it on each of `topics`.
+fn add_foxglove_channels<T: foxglove::Encode, W: std::io::Write + std::io::Seek>(
+    writer: &mut mcap::Writer<W>,
+    topics: &[&'static str],
+    channels: &mut BTreeMap<&'static str, u16>,
+) -> Result<(), mcap::McapError> {
+    let schema = T::get_schema().expect("Foxglove's message types have schemas");
+    let sid = writer.add_schema(&schema.name, &schema.encoding, &schema.data)?;
+    for &topic in topics {
+        let cid = writer.add_channel(sid, topic, &T::get_message_encoding(), &BTreeMap::new())?;
+        channels.insert(topic, cid);
+    }
+    Ok(())
 }
 
 impl McapRecorder {
-    /// Start a recording that will be published as `target` (see [`publish`]).
-    pub fn create(target: &Path, force: bool) -> Result<McapRecorder, RecordError> {
+    /// Start a recording of `scene` that will be published as `target` (see [`publish`]).
+    pub fn create(
+        target: &Path,
+        force: bool,
+        scene: &McapScene,
+    ) -> Result<McapRecorder, RecordError> {
         let tmp = temp_path(target)?;
         let file = File::create(&tmp).map_err(|source| RecordError::Io {
             path: tmp.clone(),
@@ -241,9 +283,10 @@ impl McapRecorder {
         let mut writer = mcap::WriteOptions::new()
             .profile("")
             .library(format!("handrig {HANDRIG_VERSION}"))
-            // Uncompressed chunks: zstd took a quarter of a fast pull's time for a 4x smaller
-            // file (recordings are a few MB); readers handle both.
-            .compression(None)
+            // LZ4 chunks: the 3D scene's protobuf doubles nearly doubled an uncompressed file;
+            // LZ4 makes the whole file smaller than the JSON topics alone were, at no measurable
+            // cost (zstd took a quarter of a fast pull's time). Readers handle it (README).
+            .compression(Some(mcap::Compression::Lz4))
             .create(BufWriter::new(file))
             .map_err(mcap_err)?;
         let mut channels = BTreeMap::new();
@@ -256,6 +299,19 @@ impl McapRecorder {
                 .map_err(mcap_err)?;
             channels.insert(topic, cid);
         }
+        // After the JSON channels, so that their ids stay as they were.
+        add_foxglove_channels::<foxglove::messages::FrameTransforms, _>(
+            &mut writer,
+            &[TRANSFORMS],
+            &mut channels,
+        )
+        .map_err(mcap_err)?;
+        add_foxglove_channels::<foxglove::messages::SceneUpdate, _>(
+            &mut writer,
+            &[SCENE, SCENE_CONTACTS],
+            &mut channels,
+        )
+        .map_err(mcap_err)?;
         Ok(McapRecorder {
             writer,
             tmp,
@@ -264,12 +320,33 @@ impl McapRecorder {
             channels,
             sequence: 0,
             buf: Vec::with_capacity(1024),
+            scene: scene.clone(),
+            scene_sent: false,
         })
     }
 
+    /// Write `msg` to `topic` (one of the JSON channels) at `t_s`.
     fn write<T: Serialize>(&mut self, topic: &str, t_s: f64, msg: &T) -> std::io::Result<()> {
         self.buf.clear();
         serde_json::to_writer(&mut self.buf, msg).map_err(std::io::Error::other)?;
+        self.write_buf(topic, t_s)
+    }
+
+    /// Write the Foxglove message `msg` to `topic` (one of the protobuf channels) at `t_s`.
+    fn write_foxglove<T: foxglove::Encode>(
+        &mut self,
+        topic: &str,
+        t_s: f64,
+        msg: &T,
+    ) -> std::io::Result<()> {
+        self.buf.clear();
+        msg.encode(&mut self.buf)
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        self.write_buf(topic, t_s)
+    }
+
+    /// Write the message in the buffer to `topic` at `t_s`.
+    fn write_buf(&mut self, topic: &str, t_s: f64) -> std::io::Result<()> {
         self.sequence += 1;
         let header = MessageHeader {
             channel_id: self.channels[topic],
@@ -440,6 +517,22 @@ impl SampleSink for McapRecorder {
                 object_x_mm: s.object.x * 1e3,
                 object_y_mm: s.object.y * 1e3,
             },
-        )
+        )?;
+        self.scene_sample(s)
+    }
+}
+
+impl McapRecorder {
+    /// The 3D scene of one sample: the fixed geometry with the first, the frames and the
+    /// contacts with every one.
+    fn scene_sample(&mut self, s: &RigSample) -> std::io::Result<()> {
+        if !self.scene_sent {
+            let fixed = self.scene.fixed_scene(s.t_s);
+            self.write_foxglove(SCENE, s.t_s, &fixed)?;
+            self.scene_sent = true;
+        }
+        self.write_foxglove(TRANSFORMS, s.t_s, &scene::transforms(s))?;
+        let contacts = self.scene.contacts_scene(s);
+        self.write_foxglove(SCENE_CONTACTS, s.t_s, &contacts)
     }
 }

@@ -42,8 +42,7 @@ pub fn viewer_install_hint() -> String {
     )
 }
 
-/// Contact-force arrows in the rig view: this many mm per N.
-pub const ARROW_MM_PER_N: f64 = 10.0;
+pub use super::ARROW_MM_PER_N;
 
 fn rr_err(path: &Path, e: impl std::fmt::Display) -> RecordError {
     RecordError::Format {
