@@ -1,6 +1,6 @@
 //! Writers and readers of the project's files: recordings of pull tests behind one
 //! [`Recorder`] trait (MCAP: JSON messages with JSON schemas, for Foxglove and the project's own
-//! readers; Rerun `.rrd` with the `rerun` feature; [`NullRecorder`] for none), and curves read
+//! readers, and Foxglove's 3D scene in protobuf; Rerun `.rrd` with the `rerun` feature; [`NullRecorder`] for none), and curves read
 //! from recordings and CSV files ([`read_curve`]). A recording is written under a temporary name
 //! and appears under its final name only when it is complete (or, after a failure, finished and
 //! marked incomplete); an existing recording is never overwritten unless asked to.

@@ -7,13 +7,13 @@
 //! origin at the proximal joint, x along the phalanx for the right finger and against it for the
 //! mirrored left finger); [`OBJECT`] and [`CARRIAGE`] in the world.
 //!
-//! The geometry that does not change is sent once ([`fixed_scene`]), each entity in its own frame
+//! The geometry that does not change is sent once ([`McapScene::fixed_scene`]), each entity in its own frame
 //! and `frame_locked`, so it moves with its frame's transforms: the palm and the phalanges as
 //! boxes of their size (length l_j, thickness 2t, the rig's depth), the cable as a line along each
 //! phalanx, the object as a cylinder (rolling discs: one disc per phalanx, stacked along the axle,
 //! coloured as their phalanx), the carriage with the pull direction as an arrow. The contacts
-//! change with every sample ([`contacts_scene`]): points and force arrows
-//! ([`ARROW_MM_PER_N`](crate::record::ARROW_MM_PER_N), as in the Rerun view).
+//! change with every sample ([`McapScene::contacts_scene`]): points and force arrows
+//! ([`ARROW_MM_PER_N`], as in the Rerun view).
 
 use crate::math::Vec2;
 use crate::model::{Hand, Side};

@@ -2,7 +2,7 @@
 //! entity instead of one row per entity and sample, so that writing the `.rrd` costs little
 //! beside the pull. The styling that does not change (colours, radii, labels) is logged static.
 
-use super::{p, ARROW_MM_PER_N};
+use super::{outline_color, p, ARROW_MM_PER_N};
 use crate::rig::RigSample;
 use rerun::log::TimeColumn;
 use rerun::{
@@ -134,7 +134,9 @@ impl Columns {
         for (entity, strips) in &self.outlines {
             rec.log_static(
                 entity.as_str(),
-                &LineStrips2D::update_fields().with_radii([0.4]),
+                &LineStrips2D::update_fields()
+                    .with_radii([0.4])
+                    .with_colors([outline_color(entity)]),
             )?;
             rec.send_columns(
                 entity.as_str(),

@@ -11,10 +11,12 @@
 //!   `plots/springs/L1..` (each joint's return-spring torque, N·mm, flexion positive);
 //! - `meta/status` (static text: complete or not, and why);
 //!
-//! with a blueprint that opens on the 2D rig view beside the two plots.
+//! with a blueprint that opens on the 2D rig view beside the two plots, on the `u_um` timeline,
+//! each phalanx in its colour ([`phalanx_rgb`]), the recording named after
+//! its id.
 
+use super::{phalanx_rgb, HANDRIG_VERSION, RAPIER_VERSION};
 use super::{publish, temp_path, Format, Outcome, Published, RecordError, Recorder};
-use super::{HANDRIG_VERSION, RAPIER_VERSION};
 use crate::math::Vec2;
 use crate::model::{ContactEvent, Hand, Side};
 use crate::rig::{RigSample, SampleSink};
@@ -74,12 +76,26 @@ fn blueprint() -> Blueprint {
         .with_column_shares([0.55, 0.45]),
     )
     .with_auto_views(false)
-    .with_time_panel(TimePanel::new().with_timeline("sim_time"))
+    // The paper plots force against displacement: open on the displacement timeline (µm).
+    .with_time_panel(TimePanel::new().with_timeline("u_um"))
 }
 
 /// A point in the view: mm, y logged as −y (Rerun's 2D views point y down).
 fn p(v: Vec2) -> [f32; 2] {
     [(v.x * 1e3) as f32, -(v.y * 1e3) as f32]
+}
+
+/// The colour of a phalanx outline entity `rig/phalanges/<L|R><j>` (as in the plots).
+fn outline_color(entity: &str) -> Color {
+    let name = entity.rsplit('/').next().unwrap_or("");
+    let side = if name.starts_with('L') {
+        Side::Left
+    } else {
+        Side::Right
+    };
+    let j = name[1..].parse::<usize>().unwrap_or(1).saturating_sub(1);
+    let [r, g, b] = phalanx_rgb(side, j);
+    Color::from_rgb(r, g, b)
 }
 
 /// What a Rerun recording shows and where it is streamed besides its file.
@@ -164,6 +180,8 @@ impl RrdRecorder {
         for rec in &r.streams {
             rec.set_log_time_enabled(false);
             rec.set_log_tick_enabled(false);
+            // The name the viewer lists (no start time: no wall clock in the recording).
+            rec.send_recording_name(id).map_err(|e| rr_err(&r.tmp, e))?;
             blueprint()
                 .send(
                     rec,
@@ -190,31 +208,45 @@ impl RrdRecorder {
             rec.log_static(
                 "plots/force/rig",
                 &SeriesLines::new()
-                    .with_names(["rig load cell"])
+                    .with_names(["rig load cell (N)"])
                     .with_colors([Color::from_rgb(214, 39, 40)])
-                    .with_widths([2.0]),
+                    .with_widths([4.0]),
             )?;
             rec.log_static(
                 "plots/force/static",
+                // Thinner than the rig's line, so that neither hides the other where they agree.
                 &SeriesLines::new()
-                    .with_names(["static model"])
+                    .with_names(["static model (N)"])
                     .with_colors([Color::from_rgb(31, 119, 180)])
-                    .with_widths([2.0]),
+                    .with_widths([1.5]),
             )?;
-            for side in ["L", "R"] {
-                for j in 1..=self.hand.phalanges() {
+            for side in Side::BOTH {
+                let letter = side.letter();
+                // Each phalanx its colour (as in the rig view and Foxglove); the right finger's
+                // lines thinner, so that a symmetric pull shows both.
+                let width = if side == Side::Left { 3.0 } else { 1.5 };
+                for j in 0..self.hand.phalanges() {
+                    let [r, g, b] = phalanx_rgb(side, j);
+                    let style = |name: String| {
+                        SeriesLines::new()
+                            .with_names([name])
+                            .with_colors([Color::from_rgb(r, g, b)])
+                            .with_widths([width])
+                    };
                     rec.log_static(
-                        format!("plots/contacts/{side}{j}"),
-                        &SeriesLines::new().with_names([format!("{side}{j}")]),
+                        format!("plots/contacts/{letter}{}", j + 1),
+                        &style(format!("{letter}{} (N)", j + 1)),
                     )?;
                     rec.log_static(
-                        format!("plots/springs/{side}{j}"),
-                        &SeriesLines::new().with_names([format!("{side}{j} spring")]),
+                        format!("plots/springs/{letter}{}", j + 1),
+                        &style(format!("{letter}{} spring (N·mm)", j + 1)),
                     )?;
                 }
                 rec.log_static(
-                    format!("plots/cable/{side}"),
-                    &SeriesLines::new().with_names([format!("{side} cable")]),
+                    format!("plots/cable/{letter}"),
+                    &SeriesLines::new()
+                        .with_names([format!("{letter} cable (N)")])
+                        .with_widths([width]),
                 )?;
             }
             rec.log_static(
@@ -279,7 +311,9 @@ impl RrdRecorder {
         for (path, outline) in outlines {
             rec.log(
                 path.as_str(),
-                &LineStrips2D::new([outline.clone()]).with_radii([0.4]),
+                &LineStrips2D::new([outline.clone()])
+                    .with_radii([0.4])
+                    .with_colors([outline_color(path)]),
             )?;
         }
         rec.log(
