@@ -9,9 +9,13 @@ use rapier2d::prelude::*;
 use std::collections::HashMap;
 
 /// Most phalanges per finger the rig can build: two fingers of N phalanges use 2N collision
-/// groups, and two more are reserved for the object and the palm.
-pub const MAX_RIG_PHALANGES: usize = 15;
+/// groups, and four more are reserved for the object, the palm and each finger as a whole.
+pub const MAX_RIG_PHALANGES: usize = 14;
 
+/// The two fingers' phalanges collide with each other (never with their own finger's): a real
+/// hand's fingers cannot pass through each other, as they otherwise would once the object is
+/// released and the cable curls them.
+const FINGER_BITS: [u32; 2] = [1 << 28, 1 << 29];
 const OBJECT_BIT: u32 = 1 << 30;
 const PALM_BIT: u32 = 1 << 31;
 
@@ -172,8 +176,8 @@ impl<'a> Builder<'a> {
                     .friction(friction)
                     .friction_combine_rule(rule)
                     .collision_groups(groups(
-                        1 << k,
-                        if self.rolling { 1 << k } else { OBJECT_BIT },
+                        (1 << k) | FINGER_BITS[f],
+                        (if self.rolling { 1 << k } else { OBJECT_BIT }) | FINGER_BITS[1 - f],
                     )),
             );
             let (lo, hi) = (joint.min_rad as f32, joint.max_rad as f32);
