@@ -119,6 +119,16 @@ impl Actuation {
     pub fn holds_position(&self) -> bool {
         !matches!(self, Actuation::ConstantTension)
     }
+
+    /// The stiffness of the cable between a held actuator and the finger (N/m): the elastic
+    /// cable's, or [`LOCKED_CABLE_STIFFNESS_N_PER_M`] for the lock; `None` at constant tension.
+    pub fn held_stiffness_n_per_m(&self) -> Option<f64> {
+        match self {
+            Actuation::ConstantTension => None,
+            Actuation::ElasticCable { stiffness_n_per_m } => Some(*stiffness_n_per_m),
+            Actuation::Locked => Some(LOCKED_CABLE_STIFFNESS_N_PER_M),
+        }
+    }
 }
 
 impl Hand {

@@ -2,7 +2,7 @@
 //! it runs. Every number the rig uses is a field here or a named constant in `rig`, with its
 //! reason.
 
-use super::hand::{Actuation, Hand, LOCKED_CABLE_STIFFNESS_N_PER_M};
+use super::hand::Hand;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -169,10 +169,8 @@ impl RigSpec {
     /// [`STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M`] and no time step given, the default step
     /// shrinks in proportion to the stiffness (a locked actuator: 1 ms).
     pub fn fit_to(&mut self, hand: &Hand) {
-        let k = match hand.actuation {
-            Actuation::ConstantTension => return,
-            Actuation::ElasticCable { stiffness_n_per_m } => stiffness_n_per_m,
-            Actuation::Locked => LOCKED_CABLE_STIFFNESS_N_PER_M,
+        let Some(k) = hand.actuation.held_stiffness_n_per_m() else {
+            return;
         };
         if self.time_step_s.is_none() && k > STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M {
             let default = self.contact_model.default_time_step_s();

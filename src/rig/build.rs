@@ -4,7 +4,7 @@
 
 use super::drive::Drive;
 use crate::math::Vec2;
-use crate::model::{ContactModel, Hand, RigSpec, Side, LOCKED_CABLE_STIFFNESS_N_PER_M};
+use crate::model::{ContactModel, Hand, RigSpec, Side};
 use rapier2d::prelude::*;
 use std::collections::HashMap;
 
@@ -72,8 +72,6 @@ pub struct RigWorld {
     torques: Vec<f64>,
     carriage: Option<(RigidBodyHandle, ImpulseJointHandle)>,
     palm_collider: ColliderHandle,
-    /// `[finger][joint]`: the revolute joints, whose limits are the stops.
-    joints: [Vec<ImpulseJointHandle>; 2],
 }
 
 /// Builds a [`RigWorld`]: the palm, then the left and right fingers, then the object, in this
@@ -86,8 +84,6 @@ struct Builder<'a> {
     /// Areal density of the plates (kg/m²).
     density: f32,
     rolling: bool,
-    /// `[finger][joint]`: the revolute joints as they are inserted.
-    joints: [Vec<ImpulseJointHandle>; 2],
 }
 
 impl<'a> Builder<'a> {
@@ -115,7 +111,6 @@ impl<'a> Builder<'a> {
             n: hand.phalanges(),
             density: (spec.density_kg_per_m3 * spec.depth_m) as f32,
             rolling: spec.contact_model == ContactModel::RollingDiscs,
-            joints: [Vec::new(), Vec::new()],
         }
     }
 
@@ -185,7 +180,7 @@ impl<'a> Builder<'a> {
                 Side::Right => [lo, hi],
                 Side::Left => [-hi, -lo],
             };
-            let handle = self.world.insert_impulse_joint(
+            self.world.insert_impulse_joint(
                 prev,
                 body,
                 RevoluteJointBuilder::new()
@@ -194,7 +189,6 @@ impl<'a> Builder<'a> {
                     .limits(limits)
                     .contacts_enabled(false),
             );
-            self.joints[f].push(handle);
             out.push((body, col));
             prev = body;
             anchor = Vector::new(s * l, 0.0);
@@ -300,30 +294,11 @@ impl RigWorld {
             object,
             object_colliders,
             discs,
-            drive: Drive::new(hand, LOCKED_CABLE_STIFFNESS_N_PER_M),
+            drive: Drive::new(hand),
             torques: vec![0.0; b.n],
             carriage: None,
             palm_collider,
-            joints: b.joints,
         }
-    }
-
-    /// The stop reactions of finger `f` (0 left, 1 right) in the last substep, per joint,
-    /// flexion positive (N·m): the impulse of the joint's limit constraint over the substep,
-    /// positive on the lower stop (it pushes the joint to flex), negative on the upper.
-    pub fn stop_torques_nm(&self, f: usize) -> Vec<f64> {
-        let p = &self.world.integration_parameters;
-        let substep = (p.dt / p.num_solver_iterations.max(1) as f32) as f64;
-        let s = Side::BOTH[f].sign();
-        self.joints[f]
-            .iter()
-            .map(|&h| {
-                self.world.impulse_joints.get(h).map_or(0.0, |joint| {
-                    let impulse = joint.data.limits[JointAxis::AngX as usize].impulse as f64;
-                    s * impulse / substep
-                })
-            })
-            .collect()
     }
 
     /// Number of phalanges per finger.

@@ -8,7 +8,7 @@
 //! has settled, then T = max(0, F_a − k (s − s_0)) with s = Σ r_j θ_j the cable taken up by the
 //! finger and s_0 its value when the actuator was held.
 
-use crate::model::{Actuation, Hand, Joint};
+use crate::model::{Hand, Joint};
 
 /// The cable tension of an actuator held at `held_m` of cable taken up (m), with `stiffness_n_per_m`
 /// between them, when the finger has taken up `taken_up_m`: max(0, F_a − k (s − s_0)) (N). A cable
@@ -41,14 +41,10 @@ pub struct Drive {
 }
 
 impl Drive {
-    /// The drive of `hand`; a locked actuator holds through a cable of
-    /// `locked_stiffness_n_per_m`.
-    pub fn new(hand: &Hand, locked_stiffness_n_per_m: f64) -> Drive {
-        let hold_stiffness_n_per_m = match hand.actuation {
-            Actuation::ConstantTension => None,
-            Actuation::ElasticCable { stiffness_n_per_m } => Some(stiffness_n_per_m),
-            Actuation::Locked => Some(locked_stiffness_n_per_m),
-        };
+    /// The drive of `hand`; a held actuator pulls through a cable of the actuation's stiffness
+    /// ([`Actuation::held_stiffness_n_per_m`](crate::model::Actuation::held_stiffness_n_per_m)).
+    pub fn new(hand: &Hand) -> Drive {
+        let hold_stiffness_n_per_m = hand.actuation.held_stiffness_n_per_m();
         let n = hand.phalanges();
         Drive {
             radii_m: hand.pulley_radii_m.clone(),
@@ -134,6 +130,7 @@ impl Drive {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Actuation;
 
     #[test]
     fn a_held_cable_pulls_harder_as_the_finger_opens_and_never_pushes() {
@@ -146,7 +143,7 @@ mod tests {
     #[test]
     fn the_constant_tension_drive_is_r_times_f_a() {
         let hand = Hand::new(0.03, 0.0085, 22.0, vec![0.08, 0.08], vec![0.01, 0.005]);
-        let mut d = Drive::new(&hand, 1e5);
+        let mut d = Drive::new(&hand);
         assert!(!d.needs_angles());
         d.hold([&[0.3, 0.2], &[0.3, 0.2]]);
         assert!(d.held_m().is_none() && !d.needs_angles());
@@ -164,7 +161,7 @@ mod tests {
         hand.actuation = Actuation::ElasticCable {
             stiffness_n_per_m: 1e3,
         };
-        let mut d = Drive::new(&hand, 1e5);
+        let mut d = Drive::new(&hand);
         assert!(d.needs_angles());
         let mut out = [0.0; 2];
         d.joint_torques(0, Some(&[0.5, 0.4]), &mut out);

@@ -47,9 +47,6 @@ pub struct RigSample {
     pub contacts: [Vec<PhalanxContact>; 2],
     /// Which phalanges touch (with hysteresis).
     pub touching: [Vec<bool>; 2],
-    /// The stop reactions of [left, right] finger in the sample's last substep, per joint,
-    /// flexion positive (N·m).
-    pub stop_torques_nm: [Vec<f64>; 2],
     /// Which joints rest on their stops (with hysteresis).
     pub stops: [Stops; 2],
     /// Which cables are slack.
@@ -516,7 +513,6 @@ impl PullLog {
     ) -> RigSample {
         let obj = rig.object_position();
         let before = self.a.touch.contacts(false);
-        let stop_torques_nm = [rig.stop_torques_nm(0), rig.stop_torques_nm(1)];
         let tensions = [rig.drive().tension_n(0), rig.drive().tension_n(1)];
         let angles = [rig.angles(0), rig.angles(1)];
         self.a.touch.update(&contacts);
@@ -548,7 +544,6 @@ impl PullLog {
             spring_torques_nm: [0, 1].map(|f| rig.drive().spring_torques_nm(f).to_vec()),
             contacts: [contacts[0].clone(), contacts[1].clone()],
             touching: self.a.touch.touching.clone(),
-            stop_torques_nm,
             stops: self.a.touch.stops,
             slack: self.a.touch.slack,
             palm_force_n,

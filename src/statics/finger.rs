@@ -27,9 +27,7 @@
 //! unknown, and its tangency (ε_k = 0) the equation that determines it.
 
 use crate::math::{brent, solve_linear, Vec2};
-use crate::model::{
-    Actuation, ContactSet, Hand, Joint, Stops, LOCKED_CABLE_STIFFNESS_N_PER_M, MAX_PHALANGES,
-};
+use crate::model::{Actuation, ContactSet, Hand, Joint, Stops, MAX_PHALANGES};
 
 /// The cable tension law during a pull: constant, or an elastic cable whose actuator holds its
 /// position from the settled grasp on.
@@ -302,14 +300,10 @@ impl FingerSolver {
     /// hand's actuation decides (an elastic or locked cable holds the settled take-up).
     pub fn for_pull(&self, actuation: Actuation, settled: &FingerConfig) -> FingerSolver {
         let s0 = settled.take_up_m(self.radii());
-        let cable = match actuation {
-            Actuation::ConstantTension => CableLaw::Constant,
-            Actuation::ElasticCable { stiffness_n_per_m } => CableLaw::Elastic {
+        let cable = match actuation.held_stiffness_n_per_m() {
+            None => CableLaw::Constant,
+            Some(stiffness_n_per_m) => CableLaw::Elastic {
                 stiffness_n_per_m,
-                settled_take_up_m: s0,
-            },
-            Actuation::Locked => CableLaw::Elastic {
-                stiffness_n_per_m: LOCKED_CABLE_STIFFNESS_N_PER_M,
                 settled_take_up_m: s0,
             },
         };
