@@ -124,6 +124,12 @@ pub fn interpolate<T>(points: &[T], x: f64, xy: impl Fn(&T) -> (f64, f64)) -> Op
     Some(ya + (x - xa) / (xb - xa) * (yb - ya))
 }
 
+/// Round away the last bits of binary noise (e.g. 12.000000000000004 mm) in reported grid
+/// values: to 1e-9 of the unit.
+pub fn tidy(x: f64) -> f64 {
+    (x * 1e9).round() / 1e9
+}
+
 /// The first largest `y` of `(x, y)` points and where it is: `None` for no points. Ties keep the
 /// earliest point, so a flat top reports where it starts.
 pub fn peak(points: impl IntoIterator<Item = (f64, f64)>) -> Option<(f64, f64)> {

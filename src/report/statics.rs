@@ -2,15 +2,11 @@
 //! `handrig static --json`, and one CSV file per curve.
 
 use super::mm;
+use crate::math::tidy;
 use crate::statics::{HoldCurve, HoldPoint, PointKind, StaticAnalysis};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-/// Round away the last bits of binary noise (e.g. 12.000000000000004 mm) in reported grid values.
-fn tidy(x: f64) -> f64 {
-    (x * 1e9).round() / 1e9
-}
 
 fn curve_json(c: &HoldCurve) -> Value {
     json!({

@@ -55,8 +55,22 @@ pub struct StaticAnalysis {
     pub pinch: Option<HandState>,
 }
 
-/// Run the static model on a scenario: grasp, radius search, hold curves, weakest direction.
-pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
+/// The grasp, the ability to grasp and the hold curves of one scenario: Table 3's numbers, what
+/// [`analyse`] and a design sweep's rows share.
+#[derive(Clone, Debug)]
+pub struct GraspAndHold {
+    /// The scenario's static model.
+    pub model: StaticModel,
+    /// The stable grasp of its object, or why there is none.
+    pub grasp: GraspOutcome,
+    /// The radius search and Q_grasp.
+    pub radii: RadiusSearch,
+    /// The hold curves in the requested directions; `None` without a grasp.
+    pub hold: Option<HoldSummary>,
+}
+
+/// Grasp, radius search and hold curves in `directions_deg` (degrees) of a scenario.
+pub fn grasp_and_hold(scenario: &Scenario, directions_deg: &[f64]) -> GraspAndHold {
     let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
     let grasp = find_grasp(&model);
     let radii = radius_search(
@@ -64,30 +78,40 @@ pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
         scenario.object_radius_m,
         scenario.analysis.radius_step_m,
     );
+    let hold = grasp.as_ref().ok().map(|g| {
+        let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
+        hold_summary(&model, g, &rad, &HoldOptions::for_scenario(scenario))
+    });
+    GraspAndHold {
+        model,
+        grasp,
+        radii,
+        hold,
+    }
+}
+
+/// Run the static model on a scenario: grasp, radius search, hold curves, weakest direction.
+pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
     let directions_deg = req
         .directions_deg
         .clone()
         .unwrap_or_else(|| scenario.pull.directions_deg.clone());
-    let opts = HoldOptions::for_scenario(scenario);
-    let (hold, weakest) = match &grasp {
-        Ok(g) => {
-            let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
-            let hold = hold_summary(&model, g, &rad, &opts);
-            let weakest = if req.weakest {
-                weakest_direction(
-                    &model,
-                    g,
-                    &weakest_grid_rad(&scenario.analysis),
-                    WEAKEST_ANGLE_TOL_RAD,
-                    &opts,
-                    &*req.progress,
-                )
-            } else {
-                None
-            };
-            (Some(hold), weakest)
-        }
-        Err(_) => (None, None),
+    let GraspAndHold {
+        model,
+        grasp,
+        radii,
+        hold,
+    } = grasp_and_hold(scenario, &directions_deg);
+    let weakest = match &grasp {
+        Ok(g) if req.weakest => weakest_direction(
+            &model,
+            g,
+            &weakest_grid_rad(&scenario.analysis),
+            WEAKEST_ANGLE_TOL_RAD,
+            &HoldOptions::for_scenario(scenario),
+            &*req.progress,
+        ),
+        _ => None,
     };
     let pinch = grasp
         .as_ref()

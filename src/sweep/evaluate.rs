@@ -3,8 +3,10 @@
 //! its reason, never a panic of the sweep.
 
 use super::Sweep;
+use crate::math::tidy;
 use crate::model::Scenario;
-use crate::statics::{find_grasp, hold_summary, radius_search, HoldOptions, NoGrasp, StaticModel};
+use crate::statics::analysis::{grasp_and_hold, GraspAndHold};
+use crate::statics::NoGrasp;
 
 /// What became of a design.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,36 +69,24 @@ pub struct DesignMetrics {
     pub no_grasp: Option<NoGrasp>,
 }
 
-/// Grid values in mm as `handrig static --json` writes them: binary noise rounded away.
-fn tidy_mm(m: f64) -> f64 {
-    (m * 1e3 * 1e9).round() / 1e9
-}
-
 /// Q_grasp, r_min, r_max, the refined F_h in `directions_deg` and Q_hold of a scenario: the
 /// same calls, and so the same numbers, as `handrig static` (without the weakest direction).
 pub fn evaluate_scenario(scenario: &Scenario, directions_deg: &[f64]) -> DesignMetrics {
-    let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
-    let grasp = find_grasp(&model);
-    let radii = radius_search(
-        &scenario.hand,
-        scenario.object_radius_m,
-        scenario.analysis.radius_step_m,
-    );
-    let mut out = DesignMetrics {
-        r_min_mm: radii.r_min_m.map(tidy_mm),
-        r_max_mm: radii.r_max_m.map(tidy_mm),
+    let GraspAndHold {
+        grasp, radii, hold, ..
+    } = grasp_and_hold(scenario, directions_deg);
+    // In mm as `handrig static --json` writes them: binary noise rounded away.
+    let mm = |m: f64| tidy(m * 1e3);
+    DesignMetrics {
+        r_min_mm: radii.r_min_m.map(mm),
+        r_max_mm: radii.r_max_m.map(mm),
         q_grasp: radii.q_grasp,
-        f_h_refined_n: Vec::new(),
-        q_hold: None,
-        no_grasp: grasp.as_ref().err().copied(),
-    };
-    if let Ok(g) = &grasp {
-        let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
-        let hold = hold_summary(&model, g, &rad, &HoldOptions::for_scenario(scenario));
-        out.f_h_refined_n = hold.curves.iter().map(|c| c.f_h_refined_n).collect();
-        out.q_hold = Some(hold.q_hold_refined);
+        f_h_refined_n: hold.as_ref().map_or_else(Vec::new, |h| {
+            h.curves.iter().map(|c| c.f_h_refined_n).collect()
+        }),
+        q_hold: hold.map(|h| h.q_hold_refined),
+        no_grasp: grasp.err(),
     }
-    out
 }
 
 /// One row of a sweep's output.
