@@ -15,6 +15,7 @@
 //! | curves | [`curve`] | one curve type, its shape, the comparison of two |
 //! | files | [`record`] | MCAP and Rerun recordings behind one trait; curves from files |
 //! | orchestration | [`pulltest`] | rig + static curve + comparison + recording, per direction |
+//! | engine-only studies | [`engine`] | friction's F_h(μ), the rig's own ability to grasp |
 //! | design sweeps | [`sweep`] | the static model over many designs, streamed to Parquet, sharded |
 //! | output | [`report`], [`figures`] | tables, JSON and CSV; the paper's figures |
 //!
@@ -42,6 +43,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod curve;
+pub mod engine;
 pub mod figures;
 pub mod math;
 pub mod model;
@@ -55,7 +57,10 @@ pub mod sweep;
 
 pub use curve::{compare, Comparison, Curve, Tolerances};
 pub use math::Vec2;
-pub use model::{Actuation, ContactModel, Contacts, Hand, Joint, RigSpec, Scenario, ScenarioError};
+pub use model::{
+    Actuation, ContactModel, Contacts, Hand, Joint, RigSpec, Scenario, ScenarioError,
+    MAX_FRICTION_COEFFICIENT,
+};
 pub use pulltest::{run_pull_test, PullError, PullReport, PullRequest, PullTest, RerunOutput};
 pub use rig::{run_pull, RigError, RigRun};
 pub use statics::{analyse, HoldCurve, StaticAnalysis, StaticModel, StaticRequest};

@@ -95,6 +95,10 @@ pub struct PullResult {
     pub static_curve: HoldCurve,
     /// The rig's curve against the static one.
     pub comparison: Comparison,
+    /// Whether the static model is the rig's reference: the object's contacts have no friction
+    /// ([`RigSpec::static_model_is_reference`](crate::model::RigSpec::static_model_is_reference)).
+    /// With friction the frictionless static curve is shown beside the rig's, not enforced.
+    pub static_is_reference: bool,
     /// Distance between the rig's settled grasp and the static equilibrium (m).
     pub equilibrium_deviation_m: f64,
     /// The MCAP recording, when written.
@@ -106,9 +110,11 @@ pub struct PullResult {
 }
 
 impl PullResult {
-    /// The rig agrees with the static model, and with its baseline when there is one.
+    /// The rig agrees with the static model where that is its reference, and with its baseline
+    /// when there is one.
     pub fn agrees(&self) -> bool {
-        self.comparison.pass && self.baseline.as_ref().is_none_or(|b| b.pass())
+        (self.comparison.pass || !self.static_is_reference)
+            && self.baseline.as_ref().is_none_or(|b| b.pass())
     }
 }
 
@@ -257,6 +263,7 @@ impl<'a> PullTest<'a> {
             rig,
             static_curve,
             comparison,
+            static_is_reference: s.rig.static_model_is_reference(),
         })
     }
 
@@ -391,6 +398,10 @@ impl<'a> PullTest<'a> {
             format!("{}", static_curve.f_h_refined_n),
         );
         m.insert("curves_agree".into(), comparison.pass.to_string());
+        m.insert(
+            "static_is_reference".into(),
+            self.scenario.rig.static_model_is_reference().to_string(),
+        );
         outcome.complete = true;
         outcome.status = format!(
             "rig F_h {:.4} N, static {:.4} N, curves agree: {}",
@@ -412,6 +423,9 @@ impl<'a> PullTest<'a> {
         m.insert("time_step_s".into(), format!("{}", r.time_step()));
         m.insert("substeps".into(), format!("{}", r.substeps));
         m.insert("pgs_iterations".into(), format!("{}", r.pgs()));
+        let (mu, mu_palm) = r.object_friction();
+        m.insert("friction_coefficient".into(), format!("{mu}"));
+        m.insert("palm_friction_coefficient".into(), format!("{mu_palm}"));
         m.insert("sample_rate_hz".into(), format!("{}", r.sample_rate_hz));
         m.insert(
             "speed_mm_per_s".into(),

@@ -312,3 +312,26 @@ fn springs_that_overpower_the_cable_say_so_with_the_numbers() {
     assert!(err.contains("the fingers do not reach the object"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
 }
+
+#[test]
+fn a_friction_coefficient_must_be_at_least_zero_and_used_with_coulomb() {
+    let base = common::TWO_PHALANX.to_string();
+    rejects(
+        "negative_mu",
+        &format!("{base}\n[rig]\ncontact_model = \"coulomb\"\nfriction_coefficient = -0.1\n"),
+        "rig.friction_coefficient",
+        "must be a friction coefficient from 0 to 2",
+    );
+    rejects(
+        "negative_palm_mu",
+        &format!("{base}\n[rig]\ncontact_model = \"coulomb\"\npalm_friction_coefficient = -1.0\n"),
+        "rig.palm_friction_coefficient",
+        "must be a friction coefficient from 0 to 2",
+    );
+    rejects(
+        "mu_without_coulomb",
+        &format!("{base}\n[rig]\ncontact_model = \"frictionless\"\nfriction_coefficient = 0.3\n"),
+        "rig.friction_coefficient",
+        "is used only with contact_model = \"coulomb\"",
+    );
+}

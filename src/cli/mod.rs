@@ -3,6 +3,7 @@
 mod bars;
 mod check;
 mod compare;
+mod engine;
 mod figures;
 mod pull;
 mod statics;
@@ -46,6 +47,13 @@ enum Command {
     /// Design sweeps: the static model (Q_grasp, r_min, r_max, F_h per direction, Q_hold) over
     /// the designs of a sweep file, one Parquet row per design; sharded and resumable.
     Sweep(sweep::SweepArgs),
+    /// The rig's own ability to grasp: it closes on objects of a range of radii (1 mm grid, in
+    /// parallel) and reports which it holds in a stable grasp, pinches only or ejects, beside the
+    /// static model's r_min and r_max.
+    GraspRange(engine::GraspRangeArgs),
+    /// F_h against Coulomb friction: the rig's pull at each friction coefficient and direction,
+    /// beside the frictionless static model's F_h.
+    Friction(engine::FrictionArgs),
 }
 
 /// Run the parsed command line; without a command, the pull test's defaults.
@@ -62,6 +70,8 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Check(a) => check::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Sweep(a) => sweep::run(&a, progress),
+        Command::GraspRange(a) => engine::grasp_range(&a),
+        Command::Friction(a) => engine::friction(&a),
     }
 }
 

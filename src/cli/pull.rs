@@ -134,7 +134,12 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
 /// The JUnit test cases of a pull test: each direction's rig against static, and its baseline.
 fn junit_cases(report: &PullReport) -> Vec<NamedComparison> {
     let mut out = Vec::new();
-    for r in &report.runs {
+    for r in report.runs.iter() {
+        if !r.static_is_reference {
+            // With friction the frictionless static model is no reference: no test case.
+            out.extend(r.baseline.clone());
+            continue;
+        }
         out.push(NamedComparison {
             name: format!("{} rig vs static", report.scenario.curve_stem(r.angle_deg)),
             outcome: PairOutcome::Compared(Box::new(r.comparison.clone())),

@@ -507,6 +507,37 @@ pub fn write_figures(d: &FigureData, out: &Path) -> Result<Vec<PathBuf>, FigureE
     Ok(files)
 }
 
+/// Write a line figure of `lines` (each a named series of (x, y) points) as `out/stem.png` and
+/// `out/stem.svg`; returns the files written.
+pub fn write_line_figure(
+    out: &Path,
+    stem: &str,
+    title: &str,
+    (xlabel, ylabel): (&str, &str),
+    lines: &[Series],
+) -> Result<Vec<PathBuf>, FigureError> {
+    register_font();
+    std::fs::create_dir_all(out).map_err(|source| FigureError::Io {
+        path: out.to_path_buf(),
+        source,
+    })?;
+    let png = out.join(format!("{stem}.png"));
+    let svg = out.join(format!("{stem}.svg"));
+    let failed = |path: &Path| {
+        let path = path.to_path_buf();
+        move |what| FigureError::Draw { path, what }
+    };
+    {
+        let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
+        line_chart(&root, title, xlabel, ylabel, lines, &[]).map_err(failed(&png))?;
+    }
+    {
+        let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
+        line_chart(&root, title, xlabel, ylabel, lines, &[]).map_err(failed(&svg))?;
+    }
+    Ok(vec![png, svg])
+}
+
 /// Draw a comparison as PNG (or SVG, by the extension of `path`): both curves, F against u, with
 /// each failed check marked at the position it is about and labelled.
 pub fn write_comparison_plot(

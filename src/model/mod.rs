@@ -14,7 +14,9 @@ pub use contacts::{
     BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side, Stops,
 };
 pub use hand::{Actuation, Hand, Joint, LOCKED_CABLE_STIFFNESS_N_PER_M, MAX_PHALANGES};
-pub use rig_spec::{ContactModel, RigSpec, STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M};
+pub use rig_spec::{
+    ContactModel, RigSpec, MAX_FRICTION_COEFFICIENT, STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M,
+};
 pub use scenario::{
     format_angle, AnalysisSpec, Problem, PullSpec, Scenario, ScenarioError, DEFAULT_SCENARIO,
     DEFAULT_SCENARIO_FILE,

@@ -17,6 +17,11 @@ pub enum ContactModel {
     RollingDiscs,
     /// One disc, zero friction on both colliders (combine rule Min).
     Frictionless,
+    /// One disc with Coulomb friction: `friction_coefficient` on the phalanges and
+    /// `palm_friction_coefficient` on the palm (combine rule Min, so the pair's coefficient is the
+    /// scenario's). The object does not turn (the carriage's rod holds it), so friction acts in
+    /// full: what the frictionless static model cannot predict.
+    Coulomb,
 }
 
 impl fmt::Display for ContactModel {
@@ -34,7 +39,7 @@ impl ContactModel {
     pub fn default_time_step_s(self) -> f64 {
         match self {
             ContactModel::RollingDiscs => 5e-3,
-            ContactModel::Frictionless => 3.5e-3,
+            ContactModel::Frictionless | ContactModel::Coulomb => 3.5e-3,
         }
     }
 
@@ -44,7 +49,7 @@ impl ContactModel {
     pub fn default_pgs_iterations(self) -> usize {
         match self {
             ContactModel::RollingDiscs => 8,
-            ContactModel::Frictionless => 4,
+            ContactModel::Frictionless | ContactModel::Coulomb => 4,
         }
     }
 }
@@ -85,6 +90,11 @@ pub struct RigSpec {
     /// Friction coefficient of rolling discs and phalanges (rolling_discs only): high, so that
     /// the discs roll instead of slipping.
     pub disc_friction: f64,
+    /// Coulomb friction coefficient μ of the phalanges on the object (`coulomb` only; rapier has
+    /// one coefficient, no static/dynamic split).
+    pub friction_coefficient: f64,
+    /// Coulomb friction coefficient of the palm on the object (`coulomb` only); μ when `None`.
+    pub palm_friction_coefficient: Option<f64>,
     /// Where the object starts above the palm before the grasp phase (m above r + t_p).
     pub start_gap_m: f64,
     /// Longest grasp phase (s).
@@ -141,6 +151,8 @@ impl Default for RigSpec {
             stop_on_rad: 0.05f64.to_radians(),
             stop_off_rad: 0.2f64.to_radians(),
             disc_friction: 1.0,
+            friction_coefficient: 0.3,
+            palm_friction_coefficient: None,
             start_gap_m: 6.5e-3,
             grasp_max_time_s: 4.0,
             grasp_min_time_s: 0.5,
@@ -158,6 +170,10 @@ impl Default for RigSpec {
         }
     }
 }
+
+/// The largest friction coefficient a scenario may ask for: above it rubber on rough metal ends
+/// and a typing error begins.
+pub const MAX_FRICTION_COEFFICIENT: f64 = 2.0;
 
 /// The stiffest held cable (N/m) that the default time steps keep stable: the rig applies the
 /// cable's torque explicitly, once per step, and a stiffer cable oscillates between the fingers
@@ -182,6 +198,25 @@ impl RigSpec {
     pub fn time_step(&self) -> f64 {
         self.time_step_s
             .unwrap_or(self.contact_model.default_time_step_s())
+    }
+
+    /// The friction coefficients (phalanges, palm) on the object under this contact model:
+    /// zero unless it is [`ContactModel::Coulomb`] (the rolling discs' own friction only makes
+    /// them roll; see [`RigSpec::disc_friction`]).
+    pub fn object_friction(&self) -> (f64, f64) {
+        match self.contact_model {
+            ContactModel::Coulomb => (
+                self.friction_coefficient,
+                self.palm_friction_coefficient
+                    .unwrap_or(self.friction_coefficient),
+            ),
+            _ => (0.0, 0.0),
+        }
+    }
+
+    /// Whether the frictionless static model is the rig's reference: no friction on the object.
+    pub fn static_model_is_reference(&self) -> bool {
+        self.object_friction() == (0.0, 0.0)
     }
 
     /// The inner PGS iterations in use.

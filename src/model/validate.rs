@@ -2,7 +2,7 @@
 //! section, every problem collected with its line, column, key, value and rule.
 
 use super::hand::{Actuation, Hand, MAX_PHALANGES};
-use super::rig_spec::{ContactModel, RigSpec};
+use super::rig_spec::{ContactModel, RigSpec, MAX_FRICTION_COEFFICIENT};
 use super::scenario::{AnalysisSpec, Problem, PullSpec};
 use serde::de::IntoDeserializer;
 use serde::Deserialize;
@@ -34,6 +34,8 @@ pub(super) struct RawRig {
     phalanx_damping_per_s: Option<Spanned<f64>>,
     density_kg_per_m3: Option<Spanned<f64>>,
     depth_mm: Option<Spanned<f64>>,
+    friction_coefficient: Option<Spanned<f64>>,
+    palm_friction_coefficient: Option<Spanned<f64>>,
 }
 
 /// A list of number lists with their spans (`joint_limits_deg = [[min, max], ...]`).
@@ -590,7 +592,45 @@ impl Checker<'_> {
         if let Some(v) = &r.depth_mm {
             spec.depth_m = self.positive(v, "rig.depth_mm") * 1e-3;
         }
+        self.friction(r, &mut spec);
         spec
+    }
+
+    /// The Coulomb friction coefficients: finite, at least 0, at most
+    /// [`MAX_FRICTION_COEFFICIENT`], and only with `contact_model = "coulomb"` (the other models'
+    /// object contacts have none).
+    fn friction(&mut self, r: &RawRig, spec: &mut RigSpec) {
+        let keys = [
+            (&r.friction_coefficient, "rig.friction_coefficient"),
+            (
+                &r.palm_friction_coefficient,
+                "rig.palm_friction_coefficient",
+            ),
+        ];
+        for (i, (v, key)) in keys.into_iter().enumerate() {
+            let Some(v) = v else { continue };
+            let mu = *v.get_ref();
+            if !mu.is_finite() || !(0.0..=MAX_FRICTION_COEFFICIENT).contains(&mu) {
+                self.push(
+                    v.span(),
+                    key,
+                    format!("must be a friction coefficient from 0 to {MAX_FRICTION_COEFFICIENT}"),
+                );
+            } else if spec.contact_model != ContactModel::Coulomb {
+                self.push(
+                    v.span(),
+                    key,
+                    format!(
+                        "is used only with contact_model = \"coulomb\" (this scenario's is \"{}\")",
+                        spec.contact_model
+                    ),
+                );
+            }
+            match i {
+                0 => spec.friction_coefficient = mu,
+                _ => spec.palm_friction_coefficient = Some(mu),
+            }
+        }
     }
 
     /// An optional integer from 1 to `max`.

@@ -26,6 +26,8 @@ impl PullReport {
                         "u_snap_mm": r.rig.u_snap_m.map(mm),
                         "end": r.rig.end_reason(),
                         "contact_model": self.scenario.rig.contact_model,
+                        "friction_coefficient": self.scenario.rig.object_friction().0,
+                        "palm_friction_coefficient": self.scenario.rig.object_friction().1,
                         "kinks": c.test.kinks,
                         "zero_crossings_mm": c.test.zero_crossings_mm(),
                     },
@@ -44,6 +46,7 @@ impl PullReport {
                         "rms_rel": c.rms_rel,
                         "equilibrium_mm": mm(r.equilibrium_deviation_m),
                         "curves_agree": c.pass,
+                        "static_is_reference": r.static_is_reference,
                         "agree": r.agrees(),
                         "checks": c.checks,
                     },
@@ -64,8 +67,8 @@ impl PullReport {
         json!({"scenario": self.scenario.name, "file": self.scenario.file, "runs": runs})
     }
 
-    /// Side-by-side table of rig and static model, for humans.
-    pub fn to_table(&self) -> String {
+    /// The table's first lines: the scenario and the rig's settings, friction when there is.
+    fn table_header(&self) -> String {
         let mut s = String::new();
         let spec = &self.scenario.rig;
         let _ = writeln!(
@@ -78,6 +81,19 @@ impl PullReport {
             spec.substeps,
             spec.sample_rate_hz
         );
+        if !spec.static_model_is_reference() {
+            let (mu, palm) = spec.object_friction();
+            let _ = writeln!(
+                s,
+                "friction μ = {mu} on the phalanges, {palm} on the palm: the frictionless static model is shown beside the rig, not enforced"
+            );
+        }
+        s
+    }
+
+    /// Side-by-side table of rig and static model, for humans.
+    pub fn to_table(&self) -> String {
+        let mut s = self.table_header();
         let _ = writeln!(
             s,
             "static grasp at ({:.3}, {:.3}) mm",
@@ -115,7 +131,11 @@ impl PullReport {
                 mm(r.static_curve.u_end_m),
                 100.0 * c.peak_rel,
                 100.0 * c.rms_rel,
-                if r.agrees() { "yes" } else { "NO" },
+                match (r.agrees(), r.static_is_reference || r.baseline.is_some()) {
+                    (_, false) => "n/a",
+                    (true, true) => "yes",
+                    (false, true) => "NO",
+                },
                 r.rig.wall_s
             );
         }
@@ -140,8 +160,9 @@ impl PullReport {
     /// baseline), and each baseline's verdict.
     pub fn failures(&self) -> String {
         let mut s = String::new();
-        for r in &self.runs {
-            for c in r.comparison.checks.iter().filter(|c| !c.pass) {
+        for r in self.runs.iter() {
+            let enforced = r.comparison.checks.iter().filter(|_| r.static_is_reference);
+            for c in enforced.filter(|c| !c.pass) {
                 let _ = writeln!(s, "W = {:.1}°: check failed: {}", r.angle_deg, failure(c));
             }
             let Some(b) = &r.baseline else { continue };

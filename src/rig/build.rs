@@ -84,6 +84,8 @@ struct Builder<'a> {
     /// Areal density of the plates (kg/m²).
     density: f32,
     rolling: bool,
+    /// The friction coefficients (phalanges, palm) on the object.
+    friction: (f32, f32),
 }
 
 impl<'a> Builder<'a> {
@@ -111,18 +113,23 @@ impl<'a> Builder<'a> {
             n: hand.phalanges(),
             density: (spec.density_kg_per_m3 * spec.depth_m) as f32,
             rolling: spec.contact_model == ContactModel::RollingDiscs,
+            friction: {
+                let (mu, palm) = spec.object_friction();
+                (mu as f32, palm as f32)
+            },
         }
     }
 
     /// The palm: a fixed plate whose surface is y = t_p, between the proximal joints, touching
-    /// only the object, without friction.
+    /// only the object, without friction except under the Coulomb model (rule Min: the object's
+    /// coefficient is never the smaller one, so the palm's holds).
     fn palm(&mut self) -> (RigidBodyHandle, ColliderHandle) {
         let b = self.hand.half_palm_width_m as f32;
         let t = self.hand.thickness_m as f32;
         let palm = self.world.insert_body(RigidBodyBuilder::fixed());
         let collider = self.world.insert_collider(
             ColliderBuilder::cuboid(b, t)
-                .friction(0.0)
+                .friction(self.friction.1)
                 .friction_combine_rule(CoefficientCombineRule::Min)
                 .collision_groups(groups(PALM_BIT, OBJECT_BIT)),
             Some(palm),
@@ -157,7 +164,7 @@ impl<'a> Builder<'a> {
             let (friction, rule) = if self.rolling {
                 (self.spec.disc_friction as f32, CoefficientCombineRule::Max)
             } else {
-                (0.0, CoefficientCombineRule::Min)
+                (self.friction.0, CoefficientCombineRule::Min)
             };
             let (body, col) = self.world.insert(
                 RigidBodyBuilder::dynamic()
@@ -180,15 +187,12 @@ impl<'a> Builder<'a> {
                 Side::Right => [lo, hi],
                 Side::Left => [-hi, -lo],
             };
-            self.world.insert_impulse_joint(
-                prev,
-                body,
-                RevoluteJointBuilder::new()
-                    .local_anchor1(anchor)
-                    .local_anchor2(Vector::ZERO)
-                    .limits(limits)
-                    .contacts_enabled(false),
-            );
+            let revolute = RevoluteJointBuilder::new()
+                .local_anchor1(anchor)
+                .local_anchor2(Vector::ZERO)
+                .limits(limits)
+                .contacts_enabled(false);
+            self.world.insert_impulse_joint(prev, body, revolute);
             out.push((body, col));
             prev = body;
             anchor = Vector::new(s * l, 0.0);
@@ -198,8 +202,10 @@ impl<'a> Builder<'a> {
     }
 
     /// The object at `start`: rolling discs on an axle (the axle carries the mass; each disc is
-    /// thin, turns freely and touches only its own phalanx and the palm), or one frictionless
-    /// disc. Returns the body the carriage holds, the colliders and the discs.
+    /// thin, turns freely and touches only its own phalanx and the palm), or one disc that does
+    /// not turn, frictionless or with Coulomb friction (its own coefficient is the larger of the
+    /// phalanges' and the palm's, so that with the rule Min each pair's coefficient is the
+    /// scenario's). Returns the body the carriage holds, the colliders and the discs.
     fn object(
         &mut self,
         start: Vec2,
@@ -217,7 +223,7 @@ impl<'a> Builder<'a> {
                 body,
                 ColliderBuilder::ball(r)
                     .density(self.density)
-                    .friction(0.0)
+                    .friction(self.friction.0.max(self.friction.1))
                     .friction_combine_rule(CoefficientCombineRule::Min)
                     .collision_groups(groups(OBJECT_BIT, all_phalanx_bits | PALM_BIT)),
             );
@@ -352,6 +358,14 @@ impl RigWorld {
         }
     }
 
+    /// Clamp every phalanx of finger `f` (0 left, 1 right) where it is: the bodies become fixed,
+    /// like a finger held in a vice (the friction checks hold a phalanx still this way).
+    pub fn clamp_finger(&mut self, f: usize) {
+        for &h in &self.phalanges[f] {
+            self.world.bodies[h].set_body_type(RigidBodyType::Fixed, true);
+        }
+    }
+
     /// Set the angular damping of the rolling discs (1/s): their spin is an undamped degree of
     /// freedom that the contact friction couples to the fingers.
     pub fn set_disc_damping(&mut self, c: f64) {
@@ -466,15 +480,19 @@ impl RigWorld {
                 }
                 let c1 = &self.world.colliders[pair.collider1];
                 for m in pair.manifolds() {
-                    // The normal points from collider 1 to collider 2; collider 2 receives +n·impulse.
+                    // The normal n points from collider 1 to collider 2: collider 1 receives
+                    // −n·impulse and the friction impulse along its tangent t_1 = perp(−n)
+                    // (rapier's 2D basis), collider 2 the opposite.
                     let n = v2(m.data.normal);
-                    let on_obj = if obj_is_1 { -n } else { n };
+                    let t1 = Vec2::new(n.y, -n.x);
+                    let sign = if obj_is_1 { -1.0 } else { 1.0 };
                     for p in &m.points {
                         let imp = p.data.impulse as f64;
                         if imp <= 0.0 {
                             continue;
                         }
-                        let f = on_obj * (imp / dt);
+                        let tangent = p.data.tangent_impulse[0] as f64;
+                        let f = (n * imp - t1 * tangent) * (sign / dt);
                         if is_palm {
                             palm += f;
                             continue;

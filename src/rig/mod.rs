@@ -23,17 +23,21 @@
 //! | [`build`] | the rapier world from a hand: bodies, joints and stops, colliders, carriage, load cell |
 //! | [`drive`] | the joint torques each step: the cable law and the return springs |
 //! | [`daq`] | the load cell's sample averaging and the contact hysteresis |
+//! | [`friction`] | closed-form checks of the Coulomb friction: drag, stick, slip |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
 
 pub mod build;
 pub mod daq;
 pub mod drive;
+pub mod friction;
 pub mod pull;
 
 pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 pub use daq::{Daq, DaqMean, Touch};
 pub use drive::{held_cable_tension_n, Drive};
-pub use pull::{run_pull, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, SNAP_REASON};
+pub use pull::{
+    run_pull, settle_grasp, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, SNAP_REASON,
+};
 
 /// Why a rig run failed.
 #[derive(Debug, thiserror::Error)]

@@ -248,7 +248,7 @@ pub fn run_pull(
     sink: &mut dyn SampleSink,
 ) -> Result<RigRun, RigError> {
     let wall = Instant::now();
-    let mut run = Run::start(setup, spec)?;
+    let mut run = Run::start(setup, spec, true)?;
     run.grasp()?;
     let attached = run.attach();
     let (end, mut log) = run.pull(attached, sink)?;
@@ -256,6 +256,20 @@ pub fn run_pull(
         wall_s: wall.elapsed().as_secs_f64(),
         ..log.finish(&run, end)
     })
+}
+
+/// The grasp stage alone: the rig built as for a pull and closed on the free object until it
+/// settled ([`RigError::NotSettled`] if it did not), the fingers starting from the static
+/// model's pose around the object (`closed_start`, as the pull does) or straight and open.
+/// Returns the world, for more tests on the grasp, and the simulated time (s).
+pub fn settle_grasp(
+    setup: &PullSetup,
+    spec: &RigSpec,
+    closed_start: bool,
+) -> Result<(RigWorld, f64), RigError> {
+    let mut run = Run::start(setup, spec, closed_start)?;
+    run.grasp()?;
+    Ok((run.rig, run.t))
 }
 
 /// The mutable state of one run: the world and the clock.
@@ -281,10 +295,14 @@ struct Attached {
 }
 
 impl<'a> Run<'a> {
-    /// Build the rig with the fingers closed on the object held just above the palm (their
-    /// static contact configuration there), as when the cable is tensioned around a placed
-    /// object.
-    fn start(setup: &'a PullSetup<'a>, spec: &'a RigSpec) -> Result<Run<'a>, RigError> {
+    /// Build the rig with the object held just above the palm and the fingers closed on it
+    /// (their static contact configuration there, `closed`), as when the cable is tensioned
+    /// around a placed object; or straight and open.
+    fn start(
+        setup: &'a PullSetup<'a>,
+        spec: &'a RigSpec,
+        closed: bool,
+    ) -> Result<Run<'a>, RigError> {
         let hand = setup.hand;
         let n = hand.phalanges();
         if n > MAX_RIG_PHALANGES {
@@ -295,9 +313,9 @@ impl<'a> Run<'a> {
             });
         }
         let start = Vec2::new(0.0, setup.radius_m + hand.thickness_m + spec.start_gap_m);
-        let pose = StaticModel::new(hand, setup.radius_m)
-            .solve(start, None, Policy::MostClosed)
-            .ok()
+        let pose = closed
+            .then(|| StaticModel::new(hand, setup.radius_m).solve(start, None, Policy::MostClosed))
+            .and_then(Result::ok)
             .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()]);
         Ok(Run {
             setup,

@@ -1,0 +1,269 @@
+//! The ability to grasp measured by the rig (section 2, Eq. 1): the rig closes on objects of a
+//! range of radii, on the paper's 1 mm grid, and each is judged by what a person at a real rig
+//! would see:
+//!
+//! 1. **settle**: the grasp stage of the pull ([`settle_grasp`]): the object placed just above
+//!    the palm, the fingers start from the static model's pose there (as the pull does) or
+//!    straight and open, and close on the free object until it is calm;
+//! 2. **touch**: which phalanges (and the palm) hold it then;
+//! 3. **nudge**: a sideways push of [`NUDGE_REL`] · T_a / L for [`NUDGE_S`], then released: a
+//!    stable grasp takes the object back to where it was (within [`RETURN_TOLERANCE_M`]).
+//!
+//! The rig's Q_grasp (Eq. 1) is over the radii it holds in an enveloping, stable grasp, counted
+//! like the static model's: the unbroken run of held radii around the scenario's own.
+
+use crate::math::Vec2;
+use crate::model::{ContactSet, Contacts, RigSpec, Scenario};
+use crate::rig::{settle_grasp, PullSetup, RigError, RigWorld};
+use crate::statics::{radius_search, RadiusSearch};
+use rayon::prelude::*;
+
+/// The sideways push that tests a settled grasp's stability, relative to T_a / L.
+pub const NUDGE_REL: f64 = 0.2;
+/// How long the push lasts (s).
+pub const NUDGE_S: f64 = 0.3;
+/// How long the grasp has to recover after the push (s).
+pub const RECOVER_S: f64 = 1.5;
+/// The longest grasp stage (s): closing from open fingers takes longer than the pull's start
+/// from the static pose.
+pub const GRASP_MAX_TIME_S: f64 = 10.0;
+/// The object counts as settled under this speed (m/s): a grasp that holds the object need not
+/// be as calm as the pull's start (a slow drift along the frictionless palm is still a hold; the
+/// nudge then judges it).
+pub const SETTLE_SPEED_M_PER_S: f64 = 2e-4;
+/// A stable grasp returns the object this close to where it settled (m).
+pub const RETURN_TOLERANCE_M: f64 = 0.5e-3;
+
+/// What the rig did with an object.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case", tag = "verdict")]
+pub enum Verdict {
+    /// A settled grasp that touches more than the distal phalanges (or the palm), and recovers
+    /// from the nudge: a stable grasp.
+    Held,
+    /// Settled and stable, but only the distal phalanges touch it: a pinch, not a grasp.
+    PinchOnly,
+    /// Settled, but the nudge moved it away for good (by `moved_mm`) or out of the hand.
+    Unstable {
+        /// How far from its settled position the object ended (mm).
+        moved_mm: f64,
+    },
+    /// The fingers pushed it out, or never held it: no phalanx touches it after the grasp stage.
+    Ejected,
+    /// The grasp stage did not come to rest.
+    NotSettled {
+        /// The object's speed at the end of the grasp stage (mm/s).
+        speed_mm_per_s: f64,
+    },
+    /// The simulation failed (a blow-up), with its message.
+    Failed {
+        /// The rig's error.
+        error: String,
+    },
+}
+
+/// One radius on the grid.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct RadiusTrial {
+    /// r_obj (mm).
+    pub r_mm: f64,
+    /// What the rig did.
+    #[serde(flatten)]
+    pub verdict: Verdict,
+    /// The touching phalanges after settling ("L12/R12"), when it settled.
+    pub contacts: Option<String>,
+    /// Where the object settled (mm), when it did.
+    pub settled_mm: Option<[f64; 2]>,
+}
+
+/// The rig's ability to grasp.
+#[derive(Clone, Debug)]
+pub struct RigGraspRange {
+    /// Each radius of the grid, smallest first.
+    pub trials: Vec<RadiusTrial>,
+    /// Smallest and largest held radius of the unbroken run around the scenario's (m).
+    pub r_min_m: Option<f64>,
+    /// See [`RigGraspRange::r_min_m`].
+    pub r_max_m: Option<f64>,
+    /// Eq. 1 over that run.
+    pub q_grasp: f64,
+    /// The static model's radius search on the same grid.
+    pub static_search: RadiusSearch,
+}
+
+/// The grid: 1 mm (the scenario's radius step) from `margin_m` below the static model's r_min
+/// to `margin_m` above its r_max, within (0, span/π]; or `[from, to]` when given (m).
+pub fn grid(s: &Scenario, search: &RadiusSearch, range_m: Option<[f64; 2]>) -> Vec<f64> {
+    let step = s.analysis.radius_step_m;
+    let margin = 5.0 * step;
+    let [lo, hi] = range_m.unwrap_or([
+        search.r_min_m.unwrap_or(s.object_radius_m) - margin,
+        search.r_max_m.unwrap_or(s.object_radius_m) + margin,
+    ]);
+    let hi = hi.min(s.hand.span_m() / std::f64::consts::PI);
+    // On the grid through the scenario's radius, as the static search is.
+    let k0 = ((s.object_radius_m - lo) / step).floor() as i64;
+    let k1 = ((hi - s.object_radius_m) / step).floor() as i64;
+    (-k0..=k1)
+        .map(|k| s.object_radius_m + k as f64 * step)
+        .filter(|&r| r >= 0.5 * step)
+        .collect()
+}
+
+/// The rig's ability to grasp of `s`'s hand over the radii of [`grid`], in parallel.
+pub fn rig_grasp_range(
+    s: &Scenario,
+    range_m: Option<[f64; 2]>,
+    closed_start: bool,
+) -> RigGraspRange {
+    let step = s.analysis.radius_step_m;
+    let static_search = radius_search(&s.hand, s.object_radius_m, step);
+    let radii = grid(s, &static_search, range_m);
+    let trials: Vec<RadiusTrial> = radii
+        .par_iter()
+        .map(|&r| trial(s, r, closed_start))
+        .collect();
+    let held = |t: &RadiusTrial| t.verdict == Verdict::Held;
+    let own = trials
+        .iter()
+        .position(|t| (t.r_mm * 1e-3 - s.object_radius_m).abs() < 0.25 * step);
+    let (mut r_min_m, mut r_max_m) = (None, None);
+    if let Some(i) = own.filter(|&i| held(&trials[i])) {
+        let lo = (0..=i).rev().take_while(|&k| held(&trials[k])).last();
+        let hi = (i..trials.len()).take_while(|&k| held(&trials[k])).last();
+        r_min_m = lo.map(|k| trials[k].r_mm * 1e-3);
+        r_max_m = hi.map(|k| trials[k].r_mm * 1e-3);
+    }
+    let q_grasp = match (r_min_m, r_max_m) {
+        // Eq. 1: Q_grasp = π Δr_obj / S_hand.
+        (Some(a), Some(b)) => std::f64::consts::PI * (b - a) / s.hand.span_m(),
+        _ => 0.0,
+    };
+    RigGraspRange {
+        trials,
+        r_min_m,
+        r_max_m,
+        q_grasp,
+        static_search,
+    }
+}
+
+/// One radius: settle, touch, nudge.
+pub fn trial(s: &Scenario, radius_m: f64, closed_start: bool) -> RadiusTrial {
+    let mut out = RadiusTrial {
+        r_mm: radius_m * 1e3,
+        verdict: Verdict::Ejected,
+        contacts: None,
+        settled_mm: None,
+    };
+    let setup = PullSetup::new(
+        &s.name,
+        &s.hand,
+        radius_m,
+        &s.pull,
+        std::f64::consts::FRAC_PI_2,
+    );
+    let spec = RigSpec {
+        grasp_max_time_s: s.rig.grasp_max_time_s.max(GRASP_MAX_TIME_S),
+        settle_speed_m_per_s: s.rig.settle_speed_m_per_s.max(SETTLE_SPEED_M_PER_S),
+        ..s.rig.clone()
+    };
+    let mut rig = match settle_grasp(&setup, &spec, closed_start) {
+        Ok((rig, _)) => rig,
+        // Calm but untouched: the fingers closed past it or pushed it away.
+        Err(RigError::NotSettled { contacts: 0, .. }) => return out,
+        Err(RigError::NotSettled { speed_m_per_s, .. }) => {
+            out.verdict = Verdict::NotSettled {
+                speed_mm_per_s: speed_m_per_s * 1e3,
+            };
+            return out;
+        }
+        Err(e) => {
+            out.verdict = Verdict::Failed {
+                error: e.to_string(),
+            };
+            return out;
+        }
+    };
+    let settled = rig.object_position();
+    out.settled_mm = Some([settled.x * 1e3, settled.y * 1e3]);
+    let threshold = s.rig.touch_on_rel * s.hand.force_scale_n();
+    let contacts = touching(&rig, threshold);
+    out.contacts = Some(contacts.to_string());
+    if contacts.fingers.iter().all(|f| f.count() == 0) {
+        return out;
+    }
+    out.verdict = match nudge(&mut rig, s, settled) {
+        Err(e) => Verdict::Failed {
+            error: e.to_string(),
+        },
+        Ok(moved) if moved > RETURN_TOLERANCE_M => Verdict::Unstable {
+            moved_mm: moved * 1e3,
+        },
+        Ok(_)
+            if touching(&rig, threshold)
+                .fingers
+                .iter()
+                .all(|f| f.count() == 0) =>
+        {
+            Verdict::Ejected
+        }
+        Ok(_) if pinch_only(&contacts) => Verdict::PinchOnly,
+        Ok(_) => Verdict::Held,
+    };
+    out
+}
+
+/// The touching phalanges and the palm, with contact forces above `threshold_n`.
+fn touching(rig: &RigWorld, threshold_n: f64) -> Contacts {
+    let (c, palm) = rig.contacts();
+    let flags = |f: usize| {
+        c[f].iter()
+            .map(|p| p.force_n > threshold_n)
+            .collect::<Vec<_>>()
+    };
+    Contacts::new(
+        rig.phalanges(),
+        ContactSet::from_flags(&flags(0)),
+        ContactSet::from_flags(&flags(1)),
+        palm.norm() > threshold_n,
+    )
+}
+
+/// Only distal phalanges touch, and not the palm.
+fn pinch_only(c: &Contacts) -> bool {
+    let distal = c.n - 1;
+    !c.palm
+        && c.fingers
+            .iter()
+            .all(|f| (0..distal).all(|j| !f.contains(j)))
+}
+
+/// Push the settled object sideways, release it, let the grasp recover (the object damped as in
+/// the grasp stage); how far from `settled` it ends (m).
+fn nudge(rig: &mut RigWorld, s: &Scenario, settled: Vec2) -> Result<f64, RigError> {
+    let dt = s.rig.time_step();
+    let push = NUDGE_REL * s.hand.force_scale_n();
+    rig.set_object_force(Vec2::new(push, 0.0));
+    let steps = |t: f64| (t / dt).round() as u64;
+    for _ in 0..steps(NUDGE_S) {
+        rig.apply_joint_torques();
+        rig.step();
+    }
+    rig.set_object_force(Vec2::zeros());
+    for _ in 0..steps(RECOVER_S) {
+        rig.apply_joint_torques();
+        rig.step();
+        if let Some(what) = rig.non_finite() {
+            return Err(RigError::BlowUp {
+                scenario: s.name.clone(),
+                time_s: 0.0,
+                u_mm: 0.0,
+                quantity: format!("non-finite {what} after the nudge"),
+                value: f64::NAN,
+                limit: 0.0,
+            });
+        }
+    }
+    Ok((rig.object_position() - settled).norm())
+}

@@ -1,0 +1,50 @@
+//! `handrig grasp-range`: the rig's own ability to grasp. Frictionless, its largest held radius
+//! is the static model's r_max within the paper's 1 mm grid; the JSON carries both sides.
+
+use handrig::engine::{rig_grasp_range, Verdict};
+use handrig::{ContactModel, Scenario};
+use std::process::Command;
+
+#[test]
+fn frictionless_the_rig_holds_up_to_the_static_r_max() {
+    let mut s = Scenario::builtin_default();
+    s.rig.contact_model = ContactModel::Frictionless;
+    let out = rig_grasp_range(&s, Some([60e-3, 90e-3]), true);
+    let st = out.static_search.r_max_m.unwrap();
+    let rig = out
+        .r_max_m
+        .expect("the rig holds the scenario's own radius");
+    assert!(
+        (rig - st).abs() <= 1.0e-3 + 1e-9,
+        "rig r_max {} mm, static {} mm",
+        rig * 1e3,
+        st * 1e3
+    );
+    // Beyond it the rig does not hold the object.
+    let above = out.trials.iter().filter(|t| t.r_mm > st * 1e3 + 1.5);
+    for t in above {
+        assert_ne!(t.verdict, Verdict::Held, "held r = {} mm", t.r_mm);
+    }
+    assert!(out.q_grasp > 0.0);
+}
+
+#[test]
+fn grasp_range_json_has_the_rig_beside_the_static_model() {
+    let out = Command::new(env!("CARGO_BIN_EXE_handrig"))
+        .args(["grasp-range", "--json", "--from-mm", "62", "--to-mm", "68"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let radii = v["rig"]["radii"].as_array().unwrap();
+    assert_eq!(radii.len(), 7);
+    assert!(radii.iter().all(|r| r["verdict"] == "held"), "{radii:?}");
+    assert_eq!(v["rig"]["r_min_mm"], 62.0);
+    assert_eq!(v["rig"]["r_max_mm"], 68.0);
+    assert_eq!(v["static"]["r_min_mm"].as_f64().unwrap().round(), 12.0);
+    assert_eq!(v["static"]["r_max_mm"].as_f64().unwrap().round(), 85.0);
+}
