@@ -15,6 +15,7 @@
 //! | curves | [`curve`] | one curve type, its shape, the comparison of two |
 //! | files | [`record`] | MCAP and Rerun recordings behind one trait; curves from files |
 //! | orchestration | [`pulltest`] | rig + static curve + comparison + recording, per direction |
+//! | EURON holding test | [`accelerate`] | the palm accelerated until the object is lost, against the static F_h, recorded |
 //! | design sweeps | [`sweep`] | the static model over many designs, streamed to Parquet, sharded |
 //! | output | [`report`], [`figures`] | tables, JSON and CSV; the paper's figures |
 //!
@@ -41,6 +42,7 @@
 // Index loops over phalanges mirror the paper's sums (Σ_j); keep them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod accelerate;
 pub mod curve;
 pub mod figures;
 pub mod math;

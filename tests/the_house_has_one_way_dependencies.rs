@@ -6,9 +6,19 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The stages in data-flow order (README "Layout").
-const ORDER: [&str; 11] = [
-    "math", "progress", "model", "statics", "rig", "curve", "record", "pulltest", "sweep",
-    "report", "figures",
+const ORDER: [&str; 12] = [
+    "math",
+    "progress",
+    "model",
+    "statics",
+    "rig",
+    "curve",
+    "record",
+    "pulltest",
+    "accelerate",
+    "sweep",
+    "report",
+    "figures",
 ];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {

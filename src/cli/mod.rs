@@ -1,5 +1,6 @@
 //! The verbs of the command line, one file each; this file holds what they share.
 
+mod accelerate;
 mod bars;
 mod check;
 mod compare;
@@ -43,6 +44,9 @@ enum Command {
     /// file (u_mm, force_n[, contacts]), a recording X.mcap (its load cell) or X.mcap#static (the
     /// static curve stored in it). Exits 1 when they differ beyond the tolerances.
     Compare(compare::CompareArgs),
+    /// The EURON holding test: the palm accelerated along −W at a set jerk until the object is
+    /// lost; m a_loss against the static model's F_h per direction, recorded to MCAP and Rerun.
+    Accelerate(accelerate::AccelerateArgs),
     /// Design sweeps: the static model (Q_grasp, r_min, r_max, F_h per direction, Q_hold) over
     /// the designs of a sweep file, one Parquet row per design; sharded and resumable.
     Sweep(sweep::SweepArgs),
@@ -62,6 +66,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Check(a) => check::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Sweep(a) => sweep::run(&a, progress),
+        Command::Accelerate(a) => accelerate::run(&a, progress),
     }
 }
 

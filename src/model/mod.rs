@@ -2,6 +2,7 @@
 //! file and its validation ([`Scenario`]), the rig's settings ([`RigSpec`]) and the contact
 //! vocabulary every stage shares ([`Contacts`], [`ContactChange`], [`ContactEvent`]).
 
+pub mod accelerate_spec;
 pub mod contacts;
 pub mod hand;
 pub mod rig_spec;
@@ -10,6 +11,7 @@ mod validate;
 
 pub use validate::{problem_at, syntax_problem};
 
+pub use accelerate_spec::{AccelerateSpec, DEFAULT_JERK_M_PER_S3};
 pub use contacts::{
     BadContactLabel, ContactChange, ContactEvent, ContactSet, Contacts, Part, Side, Stops,
 };

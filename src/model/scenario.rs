@@ -19,6 +19,7 @@
 //! speed_mm_per_s = 1.76
 //! ```
 
+use super::accelerate_spec::AccelerateSpec;
 use super::hand::Hand;
 use super::rig_spec::RigSpec;
 use super::validate::{syntax_problem, Checker, RawScenario};
@@ -71,6 +72,11 @@ pub struct Scenario {
     pub analysis: AnalysisSpec,
     /// The virtual rig's settings (section `[rig]`, all optional).
     pub rig: RigSpec,
+    /// The object's mass (`[object] mass_g`, kg); `None`: what the rig builds from its density
+    /// and depth.
+    pub object_mass_kg: Option<f64>,
+    /// The EURON holding test (section `[accelerate]`, all optional).
+    pub accelerate: AccelerateSpec,
 }
 
 /// One problem in a scenario file.
@@ -182,6 +188,8 @@ impl Scenario {
         let analysis = ck.analysis(&raw.analysis);
         let mut rig = ck.rig(&raw.rig);
         rig.fit_to(&hand);
+        let object_mass_kg = ck.object_mass(&raw.object.mass_g);
+        let accelerate = ck.accelerate(&raw.accelerate, object_radius_m);
         if !ck.problems.is_empty() {
             return Err(invalid(ck.problems));
         }
@@ -194,6 +202,8 @@ impl Scenario {
             pull,
             analysis,
             rig,
+            object_mass_kg,
+            accelerate,
         })
     }
 

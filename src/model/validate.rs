@@ -1,6 +1,7 @@
 //! The scenario file's raw form as TOML gives it (with spans), and its validation: one check per
 //! section, every problem collected with its line, column, key, value and rule.
 
+use super::accelerate_spec::RawAccelerate;
 use super::hand::{Actuation, Hand, MAX_PHALANGES};
 use super::rig_spec::{ContactModel, RigSpec};
 use super::scenario::{AnalysisSpec, Problem, PullSpec};
@@ -20,6 +21,8 @@ pub(super) struct RawScenario {
     pub(super) analysis: RawAnalysis,
     #[serde(default)]
     pub(super) rig: RawRig,
+    #[serde(default)]
+    pub(super) accelerate: RawAccelerate,
 }
 
 #[derive(Debug, Default, Deserialize)]
@@ -59,6 +62,7 @@ pub(super) struct RawHand {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawObject {
     radius_mm: Spanned<f64>,
+    pub(super) mass_g: Option<Spanned<f64>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -130,12 +134,12 @@ impl<'a> Checker<'a> {
 }
 
 impl Checker<'_> {
-    fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
+    pub(super) fn push(&mut self, span: Range<usize>, key: &str, rule: impl Into<String>) {
         self.problems.push(problem_at(self.src, span, key, rule));
     }
 
     /// A finite, strictly positive number no larger than a physical bound for its unit.
-    fn positive(&mut self, v: &Spanned<f64>, key: &str) -> f64 {
+    pub(super) fn positive(&mut self, v: &Spanned<f64>, key: &str) -> f64 {
         let x = *v.get_ref();
         let max = max_for(key);
         if !x.is_finite() {

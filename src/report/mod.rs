@@ -1,8 +1,9 @@
 //! What people and programs read: the static analysis as the paper's Table 3, JSON and CSV
 //! ([`statics`]), the pull test beside the static model, as a table and JSON ([`pull`]), and
-//! curve comparisons as JUnit XML for CI ([`junit`]).
+//! curve comparisons as JUnit XML for CI ([`junit`]), and the EURON holding test ([`accelerate`]).
 //! The paper's units (mm, N, degrees) are used here and only here.
 
+pub mod accelerate;
 pub mod junit;
 pub mod pull;
 pub mod statics;

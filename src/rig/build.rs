@@ -558,3 +558,123 @@ impl RigWorld {
         self.world.step();
     }
 }
+
+/// The palm as a moving body, for the acceleration test ([`super::accelerate`]).
+impl RigWorld {
+    /// The palm's body (the fingers are jointed to it).
+    fn palm_body(&self) -> Option<RigidBodyHandle> {
+        self.world.colliders[self.palm_collider].parent()
+    }
+
+    /// Make the palm a position-based kinematic body: it stays where it is until
+    /// [`RigWorld::move_palm`] moves it, and no force moves it (a fixed palm until then).
+    pub fn make_palm_kinematic(&mut self) {
+        if let Some(h) = self.palm_body() {
+            self.world.bodies[h].set_body_type(RigidBodyType::KinematicPositionBased, true);
+        }
+    }
+
+    /// Move a kinematic palm to `position` (m, this world's frame) by the end of the next step.
+    pub fn move_palm(&mut self, position: Vec2) {
+        if let Some(h) = self.palm_body() {
+            self.world.bodies[h].set_next_kinematic_translation(gv(position));
+        }
+    }
+
+    /// The palm body's origin (m, this world's frame): the origin of the hand's frame.
+    pub fn palm_position(&self) -> Vec2 {
+        self.palm_body()
+            .map_or(Vec2::zeros(), |h| v2(self.world.bodies[h].translation()))
+    }
+
+    /// The object's velocity (m/s).
+    pub fn object_velocity(&self) -> Vec2 {
+        v2(self.world.bodies[self.object].linvel())
+    }
+
+    /// Largest speed of the object or a phalanx tip relative to a frame moving at `frame_m_per_s`
+    /// without turning (m/s): [`RigWorld::max_speed`] seen from a moving palm.
+    pub fn max_speed_relative(&self, frame_m_per_s: Vec2) -> f64 {
+        let mut m = (self.object_velocity() - frame_m_per_s).norm();
+        for f in 0..2 {
+            for (j, &h) in self.phalanges[f].iter().enumerate() {
+                let b = &self.world.bodies[h];
+                let w = (b.angvel() as f64).abs();
+                m = m.max((v2(b.linvel()) - frame_m_per_s).norm() + w * self.lengths_m[j]);
+            }
+        }
+        m
+    }
+
+    /// Translate every body by `delta` (m), velocities kept: a Galilean shift of the whole rig,
+    /// which keeps the coordinates of a rig that travels far small in f32.
+    pub fn shift_all(&mut self, delta: Vec2) {
+        let handles: Vec<RigidBodyHandle> = self.world.bodies.iter().map(|(h, _)| h).collect();
+        for h in handles {
+            let b = &mut self.world.bodies[h];
+            let kinematic = b.is_kinematic();
+            let next = b.next_position().translation;
+            let p = v2(b.translation()) + delta;
+            b.set_translation(gv(p), true);
+            if kinematic {
+                b.set_next_kinematic_translation(gv(v2(next) + delta));
+            }
+        }
+    }
+
+    /// The object's mass: the axle and its discs, or the one disc (kg), as rapier has it.
+    pub fn object_mass_kg(&self) -> f64 {
+        let b = &self.world.bodies;
+        let axle = b[self.object].mass() as f64;
+        axle + self.discs.iter().map(|&d| b[d].mass() as f64).sum::<f64>()
+    }
+
+    /// The mass of finger `f`'s phalanges (0 left, 1 right) (kg).
+    pub fn finger_mass_kg(&self, f: usize) -> f64 {
+        self.phalanges[f]
+            .iter()
+            .map(|&h| self.world.bodies[h].mass() as f64)
+            .sum()
+    }
+
+    /// Scale the object's mass to `mass_kg` (every part in proportion: the axle's added mass, the
+    /// discs' or the disc's density). Takes effect at the next step.
+    pub fn set_object_mass_kg(&mut self, mass_kg: f64) {
+        let now = self.object_mass_kg();
+        if !(now > 0.0 && mass_kg > 0.0) {
+            return;
+        }
+        let k = (mass_kg / now) as f32;
+        // The axle has no collider: its mass is all added mass.
+        let axle_added = self.world.bodies[self.object].mass();
+        for &c in &self.object_colliders {
+            let d = self.world.colliders[c].density();
+            self.world.colliders[c].set_density(d * k);
+        }
+        if !self.discs.is_empty() {
+            self.world.bodies[self.object].set_additional_mass(axle_added * k, true);
+        }
+        self.recompute_masses();
+    }
+
+    /// Set the phalanges' areal density (kg/m², the material density times the depth); takes
+    /// effect at once.
+    pub fn set_phalanx_areal_density(&mut self, kg_per_m2: f64) {
+        let cols: Vec<ColliderHandle> = self.collider_to_phalanx.keys().copied().collect();
+        for c in cols {
+            self.world.colliders[c].set_density(kg_per_m2 as f32);
+        }
+        self.recompute_masses();
+    }
+
+    /// Recompute every body's mass properties from its colliders now.
+    fn recompute_masses(&mut self) {
+        let PhysicsWorld {
+            bodies, colliders, ..
+        } = &mut self.world;
+        let handles: Vec<RigidBodyHandle> = bodies.iter().map(|(h, _)| h).collect();
+        for h in handles {
+            bodies[h].recompute_mass_properties_from_colliders(colliders);
+        }
+    }
+}

@@ -24,12 +24,15 @@
 //! | [`drive`] | the joint torques each step: the cable law and the return springs |
 //! | [`daq`] | the load cell's sample averaging and the contact hysteresis |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
+//! | [`accelerate`] | the EURON holding test: grasp → hold → the palm accelerated until the loss |
 
+pub mod accelerate;
 pub mod build;
 pub mod daq;
 pub mod drive;
 pub mod pull;
 
+pub use accelerate::{run_accelerate, AccelerateEnd, AccelerateRun, AccelerateSetup, PalmState};
 pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 pub use daq::{Daq, DaqMean, Touch};
 pub use drive::{held_cable_tension_n, Drive};

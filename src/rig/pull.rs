@@ -53,6 +53,9 @@ pub struct RigSample {
     pub slack: [bool; 2],
     /// Palm force on the object (N).
     pub palm_force_n: f64,
+    /// Where the palm's origin is (m): the world origin in a pull, moving in the acceleration
+    /// test.
+    pub palm: Vec2,
 }
 
 impl RigSample {
@@ -201,13 +204,25 @@ impl<'a> PullSetup<'a> {
 }
 
 /// Checks every step for a blow-up.
-struct Watch<'a> {
+pub(super) struct Watch<'a> {
     scenario: &'a str,
     spec: &'a RigSpec,
 }
 
 impl Watch<'_> {
     fn check(&self, rig: &RigWorld, t: f64, u: f64, penetration: f64) -> Result<(), RigError> {
+        self.check_speed(rig, t, u, penetration, rig.max_speed())
+    }
+
+    /// [`Watch::check`] with the runaway speed `v` (m/s) measured by the caller.
+    pub(super) fn check_speed(
+        &self,
+        rig: &RigWorld,
+        t: f64,
+        u: f64,
+        penetration: f64,
+        v: f64,
+    ) -> Result<(), RigError> {
         let blow = |quantity: &str, value: f64, limit: f64| RigError::BlowUp {
             scenario: self.scenario.to_string(),
             time_s: t,
@@ -219,7 +234,6 @@ impl Watch<'_> {
         if let Some(what) = rig.non_finite() {
             return Err(blow(&format!("non-finite {what}"), f64::NAN, 0.0));
         }
-        let v = rig.max_speed();
         if v > self.spec.max_speed_m_per_s {
             return Err(blow("speed (m/s)", v, self.spec.max_speed_m_per_s));
         }
@@ -234,7 +248,7 @@ impl Watch<'_> {
     }
 }
 
-fn max_penetration(c: &[Vec<PhalanxContact>]) -> f64 {
+pub(super) fn max_penetration(c: &[Vec<PhalanxContact>]) -> f64 {
     c.iter()
         .flatten()
         .fold(0.0f64, |m, p| m.max(p.penetration_m))
@@ -258,33 +272,34 @@ pub fn run_pull(
     })
 }
 
-/// The mutable state of one run: the world and the clock.
-struct Run<'a> {
-    setup: &'a PullSetup<'a>,
-    spec: &'a RigSpec,
-    watch: Watch<'a>,
-    rig: RigWorld,
-    dt: f64,
+/// The mutable state of one run: the world and the clock. Its grasp stage is shared with the
+/// acceleration test ([`super::accelerate`]).
+pub(super) struct Run<'a> {
+    pub(super) setup: &'a PullSetup<'a>,
+    pub(super) spec: &'a RigSpec,
+    pub(super) watch: Watch<'a>,
+    pub(super) rig: RigWorld,
+    pub(super) dt: f64,
     /// Simulated time since the run started (s).
-    t: f64,
-    steps: u64,
+    pub(super) t: f64,
+    pub(super) steps: u64,
 }
 
 /// What the pull stage starts from.
-struct Attached {
+pub(super) struct Attached {
     /// The settled object centre (m).
-    p0: Vec2,
+    pub(super) p0: Vec2,
     /// The touching phalanges there.
-    touch: Touch,
-    grasp_contacts: Contacts,
-    grasp_time_s: f64,
+    pub(super) touch: Touch,
+    pub(super) grasp_contacts: Contacts,
+    pub(super) grasp_time_s: f64,
 }
 
 impl<'a> Run<'a> {
     /// Build the rig with the fingers closed on the object held just above the palm (their
     /// static contact configuration there), as when the cable is tensioned around a placed
     /// object.
-    fn start(setup: &'a PullSetup<'a>, spec: &'a RigSpec) -> Result<Run<'a>, RigError> {
+    pub(super) fn start(setup: &'a PullSetup<'a>, spec: &'a RigSpec) -> Result<Run<'a>, RigError> {
         let hand = setup.hand;
         let n = hand.phalanges();
         if n > MAX_RIG_PHALANGES {
@@ -313,7 +328,7 @@ impl<'a> Run<'a> {
         })
     }
 
-    fn step(&mut self) {
+    pub(super) fn step(&mut self) {
         self.rig.apply_joint_torques();
         self.rig.step();
         self.steps += 1;
@@ -321,7 +336,7 @@ impl<'a> Run<'a> {
     }
 
     /// An error when the caller's stop flag is raised.
-    fn interrupted(&self, t: f64, u_m: f64) -> Result<(), RigError> {
+    pub(super) fn interrupted(&self, t: f64, u_m: f64) -> Result<(), RigError> {
         if self.setup.stop.is_some_and(|s| s.load(Ordering::Relaxed)) {
             return Err(RigError::Interrupted {
                 scenario: self.setup.scenario.to_string(),
@@ -334,7 +349,7 @@ impl<'a> Run<'a> {
 
     /// The grasp stage: the object, free in the plane and damped, is released; the fingers close
     /// until it has been calm for `settle_calm_s`, no sooner than `grasp_min_time_s`.
-    fn grasp(&mut self) -> Result<(), RigError> {
+    pub(super) fn grasp(&mut self) -> Result<(), RigError> {
         let spec = self.spec;
         self.rig.set_object_damping(spec.grasp_object_damping_per_s);
         self.rig.set_phalanx_damping(
@@ -386,6 +401,19 @@ impl<'a> Run<'a> {
         for _ in 0..hold_steps {
             self.step();
         }
+        let (touch, grasp_contacts) = self.touch_now();
+        Attached {
+            p0: self.rig.object_position(),
+            grasp_contacts,
+            touch,
+            grasp_time_s: self.t,
+        }
+    }
+
+    /// The touching phalanges, stops and slack cables read fresh from the rig now, with the
+    /// hysteresis thresholds of the settings, and the contacts they make.
+    pub(super) fn touch_now(&self) -> (Touch, Contacts) {
+        let spec = self.spec;
         let scale = self.setup.hand.force_scale_n();
         let (c0, palm0) = self.rig.contacts();
         let fa = self.setup.hand.cable_tension_n;
@@ -394,12 +422,8 @@ impl<'a> Run<'a> {
         let a0 = [self.rig.angles(0), self.rig.angles(1)];
         let t0 = [self.rig.drive().tension_n(0), self.rig.drive().tension_n(1)];
         touch.update_joints([&a0[0], &a0[1]], &joint_limits(self.setup.hand), t0);
-        Attached {
-            p0: self.rig.object_position(),
-            grasp_contacts: touch.contacts(palm0.norm() > 0.0),
-            touch,
-            grasp_time_s: self.t,
-        }
+        let contacts = touch.contacts(palm0.norm() > 0.0);
+        (touch, contacts)
     }
 
     /// The pull stage: every step the carriage moves to its commanded travel and the load cell is
@@ -448,13 +472,13 @@ impl<'a> Run<'a> {
     }
 }
 
-/// What the pull stage collects.
-struct PullLog {
+/// What the pull stage collects (and the acceleration test's stage).
+pub(super) struct PullLog {
     eu: Vec2,
     ev: Vec2,
-    a: Attached,
-    samples: Vec<RigSample>,
-    events: Vec<ContactEvent>,
+    pub(super) a: Attached,
+    pub(super) samples: Vec<RigSample>,
+    pub(super) events: Vec<ContactEvent>,
     /// Travel at which the last contact was lost (m), reset when one is gained again.
     released_at: Option<f64>,
     pull_steps: u64,
@@ -466,12 +490,22 @@ struct PullLog {
 }
 
 /// `[min, max]` of each of the hand's joints (rad).
-fn joint_limits(hand: &Hand) -> Vec<[f64; 2]> {
+pub(super) fn joint_limits(hand: &Hand) -> Vec<[f64; 2]> {
     hand.joints.iter().map(|j| [j.min_rad, j.max_rad]).collect()
 }
 
 impl PullLog {
     fn new(a: Attached, setup: &PullSetup) -> PullLog {
+        let angle = setup.angle_rad;
+        let task = setup.progress.start(
+            &format!("pull {:.0}°", angle.to_degrees()),
+            (setup.max_travel_m * 1e4).ceil() as u64,
+        );
+        PullLog::with_task(a, setup, task)
+    }
+
+    /// The log of a stage that reports its progress to `task`.
+    pub(super) fn with_task(a: Attached, setup: &PullSetup, task: Arc<dyn Task>) -> PullLog {
         let angle = setup.angle_rad;
         PullLog {
             eu: Vec2::new(angle.cos(), angle.sin()),
@@ -482,10 +516,7 @@ impl PullLog {
             released_at: None,
             pull_steps: 0,
             limits: joint_limits(setup.hand),
-            task: setup.progress.start(
-                &format!("pull {:.0}°", angle.to_degrees()),
-                (setup.max_travel_m * 1e4).ceil() as u64,
-            ),
+            task,
             shown: 0,
         }
     }
@@ -504,7 +535,7 @@ impl PullLog {
     }
 
     /// A DAQ sample, and the contact change it shows as an event.
-    fn sample(
+    pub(super) fn sample(
         &mut self,
         rig: &RigWorld,
         mean: DaqMean,
@@ -547,6 +578,7 @@ impl PullLog {
             stops: self.a.touch.stops,
             slack: self.a.touch.slack,
             palm_force_n,
+            palm: rig.palm_position(),
         }
     }
 

@@ -10,6 +10,7 @@
 //! | `/rig/carriage` | DAQ sample | carriage and object positions |
 //! | `/rig/events` | contact change | u, force, what changed |
 //! | `/static/curve` | static-model point | the static force-displacement curve, logged at t = u / speed |
+//! | `/rig/palm` | DAQ sample (acceleration test only) | the palm's position, speed and acceleration, m a |
 //!
 //! and, for Foxglove's 3D panel ([`scene`]), three channels of Foxglove's well-known types
 //! (protobuf messages, `protobuf` schemas: Foxglove's own descriptors):
@@ -65,6 +66,9 @@ pub const TRANSFORMS: &str = "/rig/transforms";
 pub const SCENE: &str = "/rig/scene";
 /// Topic of the 3D scene's contacts (`foxglove.SceneUpdate`, per sample).
 pub const SCENE_CONTACTS: &str = "/rig/scene/contacts";
+/// Topic of the palm's motion in the acceleration test (t, position, speed, acceleration, the
+/// object's equivalent force m a), added by [`McapRecorder::add_json_channel`].
+pub const PALM_MOTION: &str = "/rig/palm";
 /// The name of the attachment holding the scenario file, verbatim.
 pub const SCENARIO_ATTACHMENT: &str = "scenario.toml";
 
@@ -323,6 +327,44 @@ impl McapRecorder {
             scene: scene.clone(),
             scene_sent: false,
         })
+    }
+
+    /// Add a JSON channel on `topic` with the JSON schema `schema` named `name` (after the pull's
+    /// channels, whose ids stay as they are).
+    pub fn add_json_channel(
+        &mut self,
+        topic: &'static str,
+        name: &str,
+        schema: &serde_json::Value,
+    ) -> Result<(), RecordError> {
+        let mcap_err = |source| RecordError::Mcap {
+            path: self.tmp.clone(),
+            source,
+        };
+        let sid = self
+            .writer
+            .add_schema(name, "jsonschema", schema.to_string().as_bytes())
+            .map_err(mcap_err)?;
+        let cid = self
+            .writer
+            .add_channel(sid, topic, "json", &BTreeMap::new())
+            .map_err(mcap_err)?;
+        self.channels.insert(topic, cid);
+        Ok(())
+    }
+
+    /// Write `msg` as JSON to `topic`, a channel added by [`McapRecorder::add_json_channel`], at
+    /// `t_s`.
+    pub fn write_json<T: Serialize>(
+        &mut self,
+        topic: &str,
+        t_s: f64,
+        msg: &T,
+    ) -> std::io::Result<()> {
+        if !self.channels.contains_key(topic) {
+            return Err(std::io::Error::other(format!("no channel {topic}")));
+        }
+        self.write(topic, t_s, msg)
     }
 
     /// Write `msg` to `topic` (one of the JSON channels) at `t_s`.

@@ -2,7 +2,8 @@
 //! `foxglove.SceneUpdate` messages (protobuf, with the descriptors of Foxglove's own `foxglove`
 //! crate), in metres, the rig's plane as x–y (z = 0) and its depth along z.
 //!
-//! Frames: the root [`WORLD`]; [`PALM`] in it (the identity: the palm is the world's origin);
+//! Frames: the root [`WORLD`]; [`PALM`] in it (the identity in a pull, where the palm is the
+//! world's origin; the palm's motion in the acceleration test);
 //! `phalanx_L1`, `phalanx_R2`, … ([`phalanx_frame`]) in the palm, from the rig's body poses (the
 //! origin at the proximal joint, x along the phalanx for the right finger and against it for the
 //! mirrored left finger); [`OBJECT`] and [`CARRIAGE`] in the world.
@@ -111,7 +112,8 @@ fn transform(t: &Timestamp, parent: &str, child: &str, at: Vec2, angle: f64) -> 
 /// The frames of one sample: world → palm, palm → each phalanx, world → object and carriage.
 pub fn transforms(s: &RigSample) -> FrameTransforms {
     let t = timestamp(s.t_s);
-    let mut out = vec![transform(&t, WORLD, PALM, Vec2::zeros(), 0.0)];
+    // The palm moves in the acceleration test; the phalanges are drawn in its frame.
+    let mut out = vec![transform(&t, WORLD, PALM, s.palm, 0.0)];
     for side in Side::BOTH {
         for (
             j,
@@ -122,7 +124,7 @@ pub fn transforms(s: &RigSample) -> FrameTransforms {
         ) in s.phalanx_poses[side.index()].iter().enumerate()
         {
             let frame = phalanx_frame(side, j);
-            out.push(transform(&t, PALM, &frame, *position, *angle_rad));
+            out.push(transform(&t, PALM, &frame, *position - s.palm, *angle_rad));
         }
     }
     out.push(transform(&t, WORLD, OBJECT, s.object, 0.0));

@@ -266,7 +266,7 @@ impl RrdRecorder {
         let mut outlines = Vec::new();
         for side in Side::BOTH {
             let (fi, sgn) = (side.index(), side.sign());
-            let mut joint = Vec2::new(sgn * self.hand.half_palm_width_m, 0.0);
+            let mut joint = s.palm + Vec2::new(sgn * self.hand.half_palm_width_m, 0.0);
             let mut phi = 0.0;
             for (j, &l) in self.hand.phalanx_lengths_m.iter().enumerate() {
                 phi += s.angles_rad[fi][j];
