@@ -15,7 +15,7 @@
 //! | curves | [`curve`] | one curve type, its shape, the comparison of two |
 //! | files | [`record`] | MCAP and Rerun recordings behind one trait; curves from files |
 //! | orchestration | [`pulltest`] | rig + static curve + comparison + recording, per direction |
-//! | engine-only studies | [`engine`] | friction's F_h(μ), the rig's own ability to grasp |
+//! | engine-only studies | [`engine`] | the EURON holding test (`accelerate`), friction's F_h(μ), the rig's own ability to grasp |
 //! | design sweeps | [`sweep`] | the static model over many designs, streamed to Parquet, sharded |
 //! | output | [`report`], [`figures`] | tables, JSON and CSV; the paper's figures |
 //!

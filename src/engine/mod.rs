@@ -3,12 +3,14 @@
 //!
 //! | file | what |
 //! |---|---|
+//! | [`accelerate`] | the EURON holding test: the palm accelerated until the object is lost, against the static F_h, recorded |
 //! | [`friction`] | F_h against the Coulomb friction coefficient μ, per direction |
 //! | [`grasp_range`] | the rig's own ability to grasp: which radii it holds, Q_grasp (Eq. 1) |
 //!
 //! The closed-form checks of the friction itself (drag, stick, slip) are in
 //! [`rig::friction`](crate::rig::friction).
 
+pub mod accelerate;
 pub mod friction;
 pub mod grasp_range;
 

@@ -25,13 +25,16 @@
 //! | [`daq`] | the load cell's sample averaging and the contact hysteresis |
 //! | [`friction`] | closed-form checks of the Coulomb friction: drag, stick, slip |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
+//! | [`accelerate`] | the EURON holding test: grasp → hold → the palm accelerated until the loss |
 
+pub mod accelerate;
 pub mod build;
 pub mod daq;
 pub mod drive;
 pub mod friction;
 pub mod pull;
 
+pub use accelerate::{run_accelerate, AccelerateEnd, AccelerateRun, AccelerateSetup, PalmState};
 pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 pub use daq::{Daq, DaqMean, Touch};
 pub use drive::{held_cable_tension_n, Drive};
