@@ -7,7 +7,8 @@
 //!    straight and open, and close on the free object until it is calm;
 //! 2. **touch**: which phalanges (and the palm) hold it then;
 //! 3. **nudge**: a sideways push of [`NUDGE_REL`] · T_a / L for [`NUDGE_S`], then released: a
-//!    stable grasp takes the object back to where it was (within [`RETURN_TOLERANCE_M`]).
+//!    stable grasp takes the object back to where it was (within [`RETURN_TOLERANCE_M`]), or,
+//!    with friction, holds it calm where the push left it (within [`FRICTION_HOLD_M`]).
 //!
 //! The rig's Q_grasp (Eq. 1) is over the radii it holds in an enveloping, stable grasp, counted
 //! like the static model's: the unbroken run of held radii around the scenario's own.
@@ -24,6 +25,9 @@ pub const NUDGE_REL: f64 = 0.2;
 pub const NUDGE_S: f64 = 0.3;
 /// How long the grasp has to recover after the push (s).
 pub const RECOVER_S: f64 = 1.5;
+/// A grasp held by friction may keep the nudged object where the push left it, calm, if that is
+/// within this distance of where it settled (m).
+pub const FRICTION_HOLD_M: f64 = 3e-3;
 /// The longest grasp stage (s): closing from open fingers takes longer than the pull's start
 /// from the static pose.
 pub const GRASP_MAX_TIME_S: f64 = 10.0;
@@ -87,6 +91,9 @@ pub struct RigGraspRange {
     pub r_max_m: Option<f64>,
     /// Eq. 1 over that run.
     pub q_grasp: f64,
+    /// r_min, r_max (m) and Q_grasp of the unbroken run when stable pinches count too (with
+    /// friction a pinch can hold; frictionless it cannot).
+    pub with_pinches: (Option<f64>, Option<f64>, f64),
     /// The static model's radius search on the same grid.
     pub static_search: RadiusSearch,
 }
@@ -123,29 +130,50 @@ pub fn rig_grasp_range(
         .par_iter()
         .map(|&r| trial(s, r, closed_start))
         .collect();
-    let held = |t: &RadiusTrial| t.verdict == Verdict::Held;
     let own = trials
         .iter()
         .position(|t| (t.r_mm * 1e-3 - s.object_radius_m).abs() < 0.25 * step);
-    let (mut r_min_m, mut r_max_m) = (None, None);
-    if let Some(i) = own.filter(|&i| held(&trials[i])) {
-        let lo = (0..=i).rev().take_while(|&k| held(&trials[k])).last();
-        let hi = (i..trials.len()).take_while(|&k| held(&trials[k])).last();
-        r_min_m = lo.map(|k| trials[k].r_mm * 1e-3);
-        r_max_m = hi.map(|k| trials[k].r_mm * 1e-3);
-    }
-    let q_grasp = match (r_min_m, r_max_m) {
-        // Eq. 1: Q_grasp = π Δr_obj / S_hand.
-        (Some(a), Some(b)) => std::f64::consts::PI * (b - a) / s.hand.span_m(),
-        _ => 0.0,
-    };
+    let held = |t: &RadiusTrial| t.verdict == Verdict::Held;
+    let held_or_pinched = |t: &RadiusTrial| held(t) || t.verdict == Verdict::PinchOnly;
+    let (r_min_m, r_max_m, q_grasp) = run_around(s, &trials, own, held);
+    let with_pinches = run_around(s, &trials, own, held_or_pinched);
     RigGraspRange {
         trials,
         r_min_m,
         r_max_m,
         q_grasp,
+        with_pinches,
         static_search,
     }
+}
+
+/// The unbroken run of trials that satisfy `ok` around index `own` (the scenario's radius):
+/// its smallest and largest radius (m) and Q_grasp over it (Eq. 1).
+fn run_around(
+    s: &Scenario,
+    trials: &[RadiusTrial],
+    own: Option<usize>,
+    ok: impl Fn(&RadiusTrial) -> bool,
+) -> (Option<f64>, Option<f64>, f64) {
+    let Some(i) = own.filter(|&i| ok(&trials[i])) else {
+        return (None, None, 0.0);
+    };
+    let lo = (0..=i)
+        .rev()
+        .take_while(|&k| ok(&trials[k]))
+        .last()
+        .unwrap_or(i);
+    let hi = (i..trials.len())
+        .take_while(|&k| ok(&trials[k]))
+        .last()
+        .unwrap_or(i);
+    let (a, b) = (trials[lo].r_mm * 1e-3, trials[hi].r_mm * 1e-3);
+    // Eq. 1: Q_grasp = π Δr_obj / S_hand.
+    (
+        Some(a),
+        Some(b),
+        std::f64::consts::PI * (b - a) / s.hand.span_m(),
+    )
 }
 
 /// One radius: settle, touch, nudge.
@@ -193,13 +221,22 @@ pub fn trial(s: &Scenario, radius_m: f64, closed_start: bool) -> RadiusTrial {
     if contacts.fingers.iter().all(|f| f.count() == 0) {
         return out;
     }
+    let friction = !s.rig.static_model_is_reference();
     out.verdict = match nudge(&mut rig, s, settled) {
         Err(e) => Verdict::Failed {
             error: e.to_string(),
         },
-        Ok(moved) if moved > RETURN_TOLERANCE_M => Verdict::Unstable {
-            moved_mm: moved * 1e3,
-        },
+        Ok((moved, speed)) if moved > RETURN_TOLERANCE_M => {
+            let held_by_friction =
+                friction && moved < FRICTION_HOLD_M && speed < spec.settle_speed_m_per_s;
+            if held_by_friction {
+                Verdict::Held
+            } else {
+                Verdict::Unstable {
+                    moved_mm: moved * 1e3,
+                }
+            }
+        }
         Ok(_)
             if touching(&rig, threshold)
                 .fingers
@@ -240,8 +277,8 @@ fn pinch_only(c: &Contacts) -> bool {
 }
 
 /// Push the settled object sideways, release it, let the grasp recover (the object damped as in
-/// the grasp stage); how far from `settled` it ends (m).
-fn nudge(rig: &mut RigWorld, s: &Scenario, settled: Vec2) -> Result<f64, RigError> {
+/// the grasp stage); how far from `settled` it ends (m) and its speed then (m/s).
+fn nudge(rig: &mut RigWorld, s: &Scenario, settled: Vec2) -> Result<(f64, f64), RigError> {
     let dt = s.rig.time_step();
     let push = NUDGE_REL * s.hand.force_scale_n();
     rig.set_object_force(Vec2::new(push, 0.0));
@@ -265,5 +302,5 @@ fn nudge(rig: &mut RigWorld, s: &Scenario, settled: Vec2) -> Result<f64, RigErro
             });
         }
     }
-    Ok((rig.object_position() - settled).norm())
+    Ok(((rig.object_position() - settled).norm(), rig.object_speed()))
 }

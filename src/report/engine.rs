@@ -43,6 +43,11 @@ impl RigGraspRange {
                 "r_min_mm": mm_opt(self.r_min_m),
                 "r_max_mm": mm_opt(self.r_max_m),
                 "q_grasp": self.q_grasp,
+                "with_pinches": {
+                    "r_min_mm": mm_opt(self.with_pinches.0),
+                    "r_max_mm": mm_opt(self.with_pinches.1),
+                    "q_grasp": self.with_pinches.2,
+                },
                 "radii": self.trials,
             },
             "static": static_json(&self.static_search),
@@ -98,6 +103,16 @@ impl RigGraspRange {
             100.0 * self.q_grasp,
             100.0 * st.q_grasp
         );
+        let (a, b, q) = self.with_pinches;
+        if (a, b) != (self.r_min_m, self.r_max_m) {
+            let _ = writeln!(
+                s,
+                "with stable pinches: r_obj {} to {} mm, Q_grasp {:.0} %",
+                v(a),
+                v(b),
+                100.0 * q
+            );
+        }
         s
     }
 }
