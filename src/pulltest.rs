@@ -3,6 +3,8 @@
 //! **rig pull**, **comparison**, **finish** (the recordings' metadata and publication).
 
 use crate::curve::{compare, Comparison, Curve, Tolerances};
+use crate::math::peak;
+use crate::model::Hand;
 use crate::model::{ContactModel, Scenario};
 use crate::progress::{silent, SharedProgress};
 use crate::record::mcap::{McapRecorder, McapScene};
@@ -10,7 +12,7 @@ use crate::record::{
     read_curve, CurveError, Format, NamedComparison, Outcome, PairOutcome, Published, RecordError,
     Recorder, Recorders, QUASI_STATIC_END_KEY,
 };
-use crate::rig::{run_pull, PullSetup, RigError, RigRun};
+use crate::rig::{run_pull, Perturbation, PullSetup, RigError, RigRun};
 use crate::statics::{find_grasp, hold_curve, Grasp, HoldCurve, HoldOptions, NoGrasp, StaticModel};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -148,6 +150,20 @@ pub enum PullError {
     /// A baseline recording could not be read.
     #[error("baseline: {0}")]
     Baseline(#[from] CurveError),
+    /// Repeats were asked for a scenario that is not the one-finger set-up.
+    #[error("scenario `{scenario}`: repeats are the paper's repeated measurement on its one-finger set-up; set rig.setup = \"one_finger\"")]
+    RepeatsNeedOneFinger {
+        /// The scenario's name.
+        scenario: String,
+    },
+    /// The one-finger set-up was asked for a direction off the symmetry line.
+    #[error("scenario `{scenario}`: direction {angle_deg}°: the one-finger set-up (rig.setup = \"one_finger\") pulls only along the symmetry line, W = 90°")]
+    OneFingerDirection {
+        /// The scenario's name.
+        scenario: String,
+        /// The direction asked for (degrees).
+        angle_deg: f64,
+    },
 }
 
 /// The pull test of one scenario: the static model and grasp it compares with, and the request.
@@ -196,37 +212,72 @@ impl<'a> PullTest<'a> {
         })
     }
 
-    /// The static curve used for comparison, sampled every [`COMPARISON_SAMPLE_STEP_M`].
+    /// The static curve used for comparison, sampled every [`COMPARISON_SAMPLE_STEP_M`]; in the
+    /// one-finger set-up the right finger's share of it ([`HoldCurve::one_finger_share`]: half
+    /// the force), which is what that rig's load cell reads.
     pub fn comparison_curve(&self, angle_rad: f64) -> HoldCurve {
         let opts = HoldOptions {
             sample_step_m: COMPARISON_SAMPLE_STEP_M,
             max_travel_m: self.scenario.pull.max_travel_m,
             ..HoldOptions::default()
         };
-        hold_curve(&self.model, &self.grasp, angle_rad, &opts)
+        let curve = hold_curve(&self.model, &self.grasp, angle_rad, &opts);
+        if self.scenario.rig.one_finger() {
+            curve.one_finger_share(self.scenario.hand.cable_tension_n)
+        } else {
+            curve
+        }
+    }
+
+    /// The one-finger set-up pulls along the symmetry line only.
+    fn check_direction(&self, angle_deg: f64) -> Result<(), PullError> {
+        if self.scenario.rig.one_finger() && angle_deg != 90.0 {
+            return Err(PullError::OneFingerDirection {
+                scenario: self.scenario.name.clone(),
+                angle_deg,
+            });
+        }
+        Ok(())
     }
 
     /// One direction: static curve → recorders → rig pull → comparison → finish.
     pub fn direction(&self, angle_deg: f64) -> Result<PullResult, PullError> {
+        self.direction_with(angle_deg, None)
+    }
+
+    /// One direction, as a repeat of the measurement with `rep`'s perturbations when given (its
+    /// recordings named `<stem>-rep<k>`, compared with the unperturbed static curve, no baseline).
+    pub fn direction_with(
+        &self,
+        angle_deg: f64,
+        rep: Option<&Perturbation>,
+    ) -> Result<PullResult, PullError> {
+        self.check_direction(angle_deg)?;
         let s = &self.scenario;
         let angle_rad = angle_deg.to_radians();
         let static_curve = self.comparison_curve(angle_rad);
-        let mut recorders = self.recorders(angle_deg)?;
+        let stem = self.stem(angle_deg, rep);
+        let mut recorders = self.recorders(angle_deg, &stem)?;
         recorders
             .static_curve(&static_curve, s.pull.speed_m_per_s)
-            .map_err(|source| self.io_error(angle_deg, source))?;
+            .map_err(|source| self.io_error(&stem, source))?;
+        let hand = perturbed_hand(&s.hand, rep);
         let setup = PullSetup {
             stop: self.request.stop.as_deref(),
             progress: &*self.request.progress,
-            ..PullSetup::new(&s.name, &s.hand, s.object_radius_m, &s.pull, angle_rad)
+            start_offset_m: rep.map_or(0.0, |p| p.start_offset_m),
+            load_cell_noise: rep.map(|p| p.noise),
+            ..PullSetup::new(&s.name, &hand, s.object_radius_m, &s.pull, angle_rad)
         };
         let mut outcome = Outcome {
             metadata: self.metadata(angle_deg),
             ..Outcome::default()
         };
-        outcome
-            .metadata
-            .insert("static_end".into(), static_curve.end.to_string());
+        let m = &mut outcome.metadata;
+        m.insert("static_end".into(), static_curve.end.to_string());
+        if let Some(p) = rep {
+            insert_repeat_metadata(m, p);
+        }
         let rig = match run_pull(&setup, &s.rig, &mut recorders) {
             Ok(r) => r,
             Err(error) => return Err(self.failed(recorders, outcome, error)),
@@ -238,7 +289,7 @@ impl<'a> PullTest<'a> {
         );
         recorders
             .events(&rig.events)
-            .map_err(|source| self.io_error(angle_deg, source))?;
+            .map_err(|source| self.io_error(&stem, source))?;
         let published =
             recorders.finish(&self.completed(outcome, &rig, &static_curve, &comparison))?;
         let path_of = |f: Format| {
@@ -247,7 +298,10 @@ impl<'a> PullTest<'a> {
                 .find(|p| p.format == f)
                 .map(|p| p.path.clone())
         };
-        let baseline = self.baseline(angle_deg, &rig)?;
+        let baseline = match rep {
+            None => self.baseline(angle_deg, &rig)?,
+            Some(_) => None,
+        };
         Ok(PullResult {
             baseline,
             angle_deg,
@@ -258,6 +312,35 @@ impl<'a> PullTest<'a> {
             static_curve,
             comparison,
         })
+    }
+
+    /// The file stem of a direction's recordings: `<name>-w<deg>`, `-rep<k>` for a repeat.
+    fn stem(&self, angle_deg: f64, rep: Option<&Perturbation>) -> String {
+        let stem = self.scenario.curve_stem(angle_deg);
+        match rep {
+            Some(p) => format!("{stem}-rep{}", p.index),
+            None => stem,
+        }
+    }
+
+    /// Repeat the measurement in direction `angle_deg` `n` times with seeded perturbations
+    /// ([`Perturbation::draw`] of `seed`, repeats 1..=n); one-finger set-up only.
+    pub fn repeats(&self, angle_deg: f64, n: usize, seed: u64) -> Result<Repeats, PullError> {
+        if !self.scenario.rig.one_finger() {
+            return Err(PullError::RepeatsNeedOneFinger {
+                scenario: self.scenario.name.clone(),
+            });
+        }
+        let s = &self.scenario;
+        let palm_gap_m = self.grasp.state.position.y - s.object_radius_m - s.hand.thickness_m;
+        let runs = (1..=n)
+            .map(|k| {
+                let p = Perturbation::draw(seed, k, palm_gap_m);
+                let r = self.direction_with(angle_deg, Some(&p))?;
+                Ok(Repeat::new(p, r))
+            })
+            .collect::<Result<Vec<_>, PullError>>()?;
+        Ok(Repeats::new(angle_deg, seed, runs))
     }
 
     /// The rig's load cell against the baseline recording of the same direction, if asked.
@@ -284,13 +367,12 @@ impl<'a> PullTest<'a> {
         }))
     }
 
-    /// The recorders the request asks for, started.
-    fn recorders(&self, angle_deg: f64) -> Result<Recorders, PullError> {
+    /// The recorders the request asks for, started, writing `stem`.mcap (and .rrd).
+    fn recorders(&self, angle_deg: f64, stem: &str) -> Result<Recorders, PullError> {
         let mut recorders = Recorders::default();
         let Some(dir) = &self.request.out_dir else {
             return Ok(recorders);
         };
-        let stem = self.scenario.curve_stem(angle_deg);
         let scene = McapScene {
             hand: self.scenario.hand.clone(),
             radius_m: self.scenario.object_radius_m,
@@ -301,7 +383,7 @@ impl<'a> PullTest<'a> {
         let target = dir.join(format!("{stem}.mcap"));
         let mcap = McapRecorder::create(&target, self.request.force, &scene)?;
         recorders.0.push(Box::new(mcap));
-        if let Some(r) = self.rerun_recorder(dir, &stem, angle_deg)? {
+        if let Some(r) = self.rerun_recorder(dir, stem, angle_deg)? {
             recorders.0.push(r);
         }
         Ok(recorders)
@@ -343,9 +425,9 @@ impl<'a> PullTest<'a> {
         Ok(None)
     }
 
-    fn io_error(&self, angle_deg: f64, source: std::io::Error) -> PullError {
+    fn io_error(&self, stem: &str, source: std::io::Error) -> PullError {
         PullError::Record(RecordError::Io {
-            path: PathBuf::from(self.scenario.curve_stem(angle_deg)),
+            path: PathBuf::from(stem),
             source,
         })
     }
@@ -417,6 +499,13 @@ impl<'a> PullTest<'a> {
             "speed_mm_per_s".into(),
             format!("{}", s.pull.speed_m_per_s * 1e3),
         );
+        if r.one_finger() {
+            m.insert("setup".into(), r.setup.to_string());
+            m.insert(
+                "load_cell_stiffness_n_per_mm".into(),
+                format!("{}", r.load_cell_stiffness_n_per_m * 1e-3),
+            );
+        }
         m
     }
 }
@@ -432,5 +521,144 @@ impl PullReport {
     /// its baseline, when asked for).
     pub fn all_agree(&self) -> bool {
         self.runs.iter().all(PullResult::agrees)
+    }
+}
+
+/// `hand` with a repeat's cable tension (F_a times its factor); `hand` itself otherwise.
+fn perturbed_hand(hand: &Hand, rep: Option<&Perturbation>) -> Hand {
+    let mut h = hand.clone();
+    if let Some(p) = rep {
+        h.cable_tension_n *= p.tension_factor;
+    }
+    h
+}
+
+/// A repeat's perturbations in its recordings' metadata.
+fn insert_repeat_metadata(m: &mut BTreeMap<String, String>, p: &Perturbation) {
+    m.insert("repeat".into(), p.index.to_string());
+    m.insert("repeat_seed".into(), p.noise.seed.to_string());
+    m.insert(
+        "repeat_start_offset_mm".into(),
+        format!("{}", p.start_offset_m * 1e3),
+    );
+    m.insert(
+        "repeat_tension_factor".into(),
+        format!("{}", p.tension_factor),
+    );
+    m.insert("repeat_noise_sd_n".into(), format!("{}", p.noise.sd_n));
+}
+
+/// Travel over which a noisy repeat's load cell is averaged before its peak is read (m): 1 mm,
+/// ~57 samples at 1.76 mm/s and 100 Hz, which brings 0.1 N of noise down to ~0.013 N.
+pub const REPEAT_SMOOTHING_M: f64 = 1e-3;
+
+/// One repeat of the measurement.
+#[derive(Clone, Debug)]
+pub struct Repeat {
+    /// What it perturbed.
+    pub perturbation: Perturbation,
+    /// F_h as the raw samples give it: their largest force up to the quasi-static end, noise
+    /// included (biased up by the noise's extremes) (N).
+    pub f_h_raw_n: f64,
+    /// F_h of the load cell averaged over [`REPEAT_SMOOTHING_M`] of travel, as one reads the peak
+    /// of a noisy measured curve (N).
+    pub f_h_n: f64,
+    /// The run, its recordings and its comparison with the unperturbed static curve.
+    pub result: PullResult,
+}
+
+impl Repeat {
+    fn new(perturbation: Perturbation, result: PullResult) -> Repeat {
+        let curve = Curve::from(&result.rig);
+        let pts: Vec<(f64, f64)> = curve.points.iter().map(|p| (p.u_m, p.force_n)).collect();
+        let averaged = travel_average(&pts, REPEAT_SMOOTHING_M);
+        let smoothed = pts.iter().zip(averaged).map(|(p, f)| (p.0, f));
+        Repeat {
+            f_h_raw_n: result.rig.f_h_n,
+            f_h_n: peak(smoothed).map_or(f64::NEG_INFINITY, |p| p.1),
+            perturbation,
+            result,
+        }
+    }
+}
+
+/// The forces of `points` (travel m, force N; travel not decreasing) averaged over the points
+/// within ± `window_m` / 2 of each one's travel, in the same order.
+pub fn travel_average(points: &[(f64, f64)], window_m: f64) -> Vec<f64> {
+    let h = window_m / 2.0;
+    let (mut lo, mut hi, mut sum) = (0, 0, 0.0);
+    let mut out = Vec::with_capacity(points.len());
+    for &(u, _) in points {
+        while hi < points.len() && points[hi].0 <= u + h {
+            sum += points[hi].1;
+            hi += 1;
+        }
+        while points[lo].0 < u - h {
+            sum -= points[lo].1;
+            lo += 1;
+        }
+        out.push(sum / (hi - lo) as f64);
+    }
+    out
+}
+
+/// Mean, standard deviation (n − 1), least and largest of some numbers.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Spread {
+    /// Mean.
+    pub mean: f64,
+    /// Sample standard deviation (n − 1; 0 for one number).
+    pub std: f64,
+    /// Least.
+    pub min: f64,
+    /// Largest.
+    pub max: f64,
+}
+
+impl Spread {
+    /// The spread of `xs` (NaN throughout when empty).
+    pub fn of(xs: &[f64]) -> Spread {
+        let n = xs.len() as f64;
+        let mean = xs.iter().sum::<f64>() / n;
+        let ss = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>();
+        Spread {
+            mean,
+            std: if xs.len() > 1 {
+                (ss / (n - 1.0)).sqrt()
+            } else {
+                0.0
+            },
+            min: xs.iter().copied().fold(f64::INFINITY, f64::min),
+            max: xs.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+}
+
+/// The repeated measurement of one direction.
+#[derive(Clone, Debug)]
+pub struct Repeats {
+    /// W (degrees).
+    pub angle_deg: f64,
+    /// The seed.
+    pub seed: u64,
+    /// The repeats, in order.
+    pub runs: Vec<Repeat>,
+    /// The spread of the repeats' (smoothed) F_h.
+    pub f_h: Spread,
+    /// The spread of the repeats' raw F_h.
+    pub f_h_raw: Spread,
+}
+
+impl Repeats {
+    fn new(angle_deg: f64, seed: u64, runs: Vec<Repeat>) -> Repeats {
+        let f: Vec<f64> = runs.iter().map(|r| r.f_h_n).collect();
+        let raw: Vec<f64> = runs.iter().map(|r| r.f_h_raw_n).collect();
+        Repeats {
+            angle_deg,
+            seed,
+            f_h: Spread::of(&f),
+            f_h_raw: Spread::of(&raw),
+            runs,
+        }
     }
 }

@@ -24,6 +24,12 @@ pub struct FiguresArgs {
     /// Skip the virtual rig's curve in Fig. 6.
     #[arg(long)]
     no_rig: bool,
+    /// One-finger set-up: repeats of the rig's measurement drawn on Fig. 6.
+    #[arg(long, default_value_t = 5)]
+    repeats: usize,
+    /// The repeats' seed (as `handrig pull --seed`).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
 }
 
 pub fn run(a: &FiguresArgs, progress: SharedProgress) -> Result<ExitCode> {
@@ -36,6 +42,8 @@ pub fn run(a: &FiguresArgs, progress: SharedProgress) -> Result<ExitCode> {
         field_ny: a.grid,
         measured: a.measured.clone(),
         rig: !a.no_rig,
+        repeats: a.repeats,
+        seed: a.seed,
         progress,
     };
     let data = figure_data(&scn, &req)?;

@@ -5,11 +5,13 @@ use anyhow::{bail, Context, Result};
 use clap::Args;
 use handrig::figures::write_comparison_plot;
 use handrig::progress::SharedProgress;
-use handrig::pulltest::PullReport;
+use handrig::pulltest::{PullReport, Repeats};
 use handrig::record::{NamedComparison, PairOutcome};
 use handrig::report::junit_xml;
 use handrig::Curve;
-use handrig::{run_pull_test, ContactModel, PullError, PullRequest, RerunOutput, RigError};
+use handrig::{
+    run_pull_test, ContactModel, PullError, PullRequest, PullTest, RerunOutput, RigError,
+};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
@@ -54,6 +56,13 @@ pub struct PullArgs {
     /// DIR/<scenario>-w<deg>-compare.png.
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Repeat the measurement N times with seeded perturbations like a real rig's (start
+    /// position, cable tension, load-cell noise); one-finger set-up only.
+    #[arg(long, default_value_t = 0)]
+    repeats: usize,
+    /// The repeats' seed: the same seed gives the same numbers.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
     #[command(flatten)]
     tol: TolArgs,
 }
@@ -96,7 +105,10 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
         progress,
         ..PullRequest::from(a)
     };
-    let report = match run_pull_test(&scn, &req) {
+    if a.repeats > 0 && !scn.rig.one_finger() {
+        bail!("--repeats: the repeated measurement is the paper's one-finger set-up; scenario `{}` has rig.setup = \"{}\"", scn.name, scn.rig.setup);
+    }
+    let report = match run_pull_test(&scn, &req).and_then(|r| with_repeats(r, &scn, &req, a)) {
         Ok(r) => r,
         Err(
             e @ PullError::Rig {
@@ -109,6 +121,7 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
         }
         Err(e) => return Err(e.into()),
     };
+    let (report, repeats) = report;
     if let Some(path) = &a.junit {
         let xml = junit_xml(
             &format!("handrig pull {}", report.scenario.name),
@@ -120,15 +133,36 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
         plot_runs(&report, dir)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string(&report.to_json())?);
+        let mut json = report.to_json();
+        if let Some(r) = &repeats {
+            json["repeats"] = r.to_json(report.runs[0].static_curve.f_h_refined_n);
+        }
+        println!("{}", serde_json::to_string(&json)?);
     } else {
         print!("{}", report.to_table());
+        if let Some(r) = &repeats {
+            print!("{}", r.to_table(report.runs[0].static_curve.f_h_refined_n));
+        }
     }
     Ok(if report.all_agree() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
     })
+}
+
+/// The report with the repeats of its first direction, when asked for.
+fn with_repeats(
+    report: PullReport,
+    scn: &handrig::Scenario,
+    req: &PullRequest,
+    a: &PullArgs,
+) -> Result<(PullReport, Option<Repeats>), PullError> {
+    let Some(first) = report.runs.first().filter(|_| a.repeats > 0) else {
+        return Ok((report, None));
+    };
+    let repeats = PullTest::new(scn, req)?.repeats(first.angle_deg, a.repeats, a.seed)?;
+    Ok((report, Some(repeats)))
 }
 
 /// The JUnit test cases of a pull test: each direction's rig against static, and its baseline.

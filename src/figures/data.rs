@@ -4,8 +4,9 @@
 use super::{FigureError, Series};
 use crate::model::Scenario;
 use crate::progress::{silent, SharedProgress};
+use crate::pulltest::{travel_average, REPEAT_SMOOTHING_M};
 use crate::record::read_curve_csv;
-use crate::rig::{run_pull, NoSink, PullSetup};
+use crate::rig::{run_pull, NoSink, Perturbation, PullSetup};
 use crate::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
 use crate::statics::field::{pinch_equilibrium, work_field, Grid, WorkField};
 use crate::statics::{
@@ -26,6 +27,11 @@ pub struct FigureRequest {
     pub measured: Vec<PathBuf>,
     /// Run the virtual rig at 90° for Fig. 6.
     pub rig: bool,
+    /// One-finger set-up: repeats of the rig's measurement drawn on Fig. 6 (black, as the paper
+    /// draws its five measurements), seeded perturbations as `handrig pull --repeats`.
+    pub repeats: usize,
+    /// The repeats' seed.
+    pub seed: u64,
     /// Where the work field, the weakest-direction sweep and the rig report progress.
     pub progress: SharedProgress,
 }
@@ -37,6 +43,8 @@ impl Default for FigureRequest {
             field_ny: 200,
             measured: Vec::new(),
             rig: true,
+            repeats: 5,
+            seed: 1,
             progress: silent(),
         }
     }
@@ -241,6 +249,55 @@ fn joint_series(c: &HoldCurve, n: usize) -> Vec<Series> {
     series
 }
 
+/// Fig. 6's repeats of the one-finger rig's measurement, "repeat k" against Y_obj: the
+/// perturbations of `handrig pull --repeats` with the same seed.
+fn fig6_repeats(
+    s: &Scenario,
+    req: &FigureRequest,
+    grasp: &Grasp,
+) -> Result<Vec<Series>, FigureError> {
+    let palm_gap_m = grasp.state.position.y - s.object_radius_m - s.hand.thickness_m;
+    let mut out = Vec::new();
+    for k in 1..=req.repeats {
+        let p = Perturbation::draw(req.seed, k, palm_gap_m);
+        let mut hand = s.hand.clone();
+        hand.cable_tension_n *= p.tension_factor;
+        let setup = PullSetup {
+            progress: &*req.progress,
+            start_offset_m: p.start_offset_m,
+            load_cell_noise: Some(p.noise),
+            ..PullSetup::new(
+                &s.name,
+                &hand,
+                s.object_radius_m,
+                &s.pull,
+                std::f64::consts::FRAC_PI_2,
+            )
+        };
+        let run =
+            run_pull(&setup, &s.rig, &mut NoSink).map_err(|e| FigureError::Data(e.to_string()))?;
+        out.push((
+            format!("repeat {k} (1 mm average)"),
+            quasi_static_average(&run),
+        ));
+    }
+    Ok(out)
+}
+
+/// A run's load cell up to its quasi-static end, averaged over [`REPEAT_SMOOTHING_M`] of travel
+/// (as a repeat's F_h is read), against Y_obj (mm, N).
+fn quasi_static_average(run: &crate::rig::RigRun) -> Vec<(f64, f64)> {
+    let end = run.quasi_static_end_m();
+    let samples: Vec<_> = run.samples.iter().take_while(|q| q.u_m <= end).collect();
+    let pts: Vec<(f64, f64)> = samples.iter().map(|q| (q.u_m, q.force_u_n)).collect();
+    let averaged = travel_average(&pts, REPEAT_SMOOTHING_M);
+    samples
+        .iter()
+        .zip(averaged)
+        .map(|(q, f)| (q.object.y * 1e3, f))
+        .collect()
+}
+
 /// Fig. 6: the 90° pull against Y_obj, static, rig and measured.
 fn fig6(
     s: &Scenario,
@@ -250,7 +307,11 @@ fn fig6(
     opts: &HoldOptions,
 ) -> Result<Vec<Series>, FigureError> {
     let mut fig6 = Vec::new();
-    let c90 = hold_curve(model, grasp, std::f64::consts::FRAC_PI_2, opts);
+    let mut c90 = hold_curve(model, grasp, std::f64::consts::FRAC_PI_2, opts);
+    if s.rig.one_finger() {
+        // The one-finger rig's load cell reads the right finger's share.
+        c90 = c90.one_finger_share(s.hand.cable_tension_n);
+    }
     fig6.push((
         "static model".to_string(),
         c90.points
@@ -272,13 +333,23 @@ fn fig6(
         };
         let run =
             run_pull(&setup, &s.rig, &mut NoSink).map_err(|e| FigureError::Data(e.to_string()))?;
+        // The one-finger rig up to its quasi-static end: after the release the load cell's
+        // spring rings and the curling finger hits the object, which would swamp the scale.
+        let end = match s.rig.one_finger() {
+            true => run.quasi_static_end_m(),
+            false => f64::INFINITY,
+        };
         fig6.push((
             format!("virtual rig ({})", s.rig.contact_model),
             run.samples
                 .iter()
+                .take_while(|p| p.u_m <= end)
                 .map(|p| (p.object.y * 1e3, p.force_u_n))
                 .collect(),
         ));
+    }
+    if req.rig && s.rig.one_finger() {
+        fig6.extend(fig6_repeats(s, req, grasp)?);
     }
     let y0 = grasp.state.position.y * 1e3;
     for m in &req.measured {

@@ -161,14 +161,25 @@ fn line_chart<DB: DrawingBackend>(
             .draw_series(LineSeries::new(vec![(x0, 0.0), (x1, 0.0)], BLACK.mix(0.3)))
             .map_err(e2s)?;
     }
-    for (i, (name, pts)) in lines.iter().enumerate() {
-        let color = SERIES[i % SERIES.len()];
+    // Repeated measurements first, in thin black as the paper draws its five (Fig. 6), so that
+    // the other curves are drawn over them and keep their colours.
+    let (repeats, others): (Vec<&Series>, Vec<&Series>) = lines
+        .iter()
+        .partition(|(name, _)| name.starts_with("repeat "));
+    let styled = repeats
+        .into_iter()
+        .map(|l| (l, BLACK, 1))
+        .chain((others.into_iter().enumerate()).map(|(i, l)| (l, SERIES[i % SERIES.len()], 2)));
+    for ((name, pts), color, width) in styled {
         chart
-            .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
+            .draw_series(LineSeries::new(
+                pts.iter().copied(),
+                color.stroke_width(width),
+            ))
             .map_err(e2s)?
             .label(name.as_str())
             .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width))
             });
     }
     for (x, y, text) in markers {

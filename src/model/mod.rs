@@ -15,6 +15,7 @@ pub use contacts::{
 };
 pub use hand::{Actuation, Hand, Joint, LOCKED_CABLE_STIFFNESS_N_PER_M, MAX_PHALANGES};
 pub use rig_spec::{ContactModel, RigSpec, STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M};
+pub use rig_spec::{RigSetup, DEFAULT_LOAD_CELL_STIFFNESS_N_PER_M};
 pub use scenario::{
     format_angle, AnalysisSpec, Problem, PullSpec, Scenario, ScenarioError, DEFAULT_SCENARIO,
     DEFAULT_SCENARIO_FILE,

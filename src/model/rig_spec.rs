@@ -49,9 +49,42 @@ impl ContactModel {
     }
 }
 
+/// Which rig is built (`[rig] setup`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RigSetup {
+    /// Both fingers; the object settles freely in the grasp, then a carriage pulls it along W
+    /// and leaves it free across W (the EURON-style virtual test).
+    #[default]
+    TwoFingers,
+    /// The paper's physical set-up (section 5.2, Fig. 4): the right finger only; the object sits
+    /// on the linear motor's carriage from the start, held rigidly across W (on the symmetry
+    /// line, W = 90° only) and through the load cell's spring along W; the load cell reads that
+    /// spring's force, the finger's share of the grasp.
+    OneFinger,
+}
+
+impl fmt::Display for RigSetup {
+    /// The scenario file's name (`two_fingers`, `one_finger`), from serde.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        super::write_serde_name(self, f)
+    }
+}
+
+/// The default stiffness of the one-finger rig's load cell along the pull (N/m): 20 N/mm, a
+/// parallel-plate load cell of two guided spring-steel plates (E = 200 GPa) 30 mm long, 10 mm
+/// wide and 0.5 mm thick has 2 · 12 E I / L³ = 18.5 N/mm and reaches ~0.9 mm/m of strain under
+/// the gauges at 10 N; stable and within the curve gate at the default time step (README).
+pub const DEFAULT_LOAD_CELL_STIFFNESS_N_PER_M: f64 = 2e4;
+
 /// Settings of the rig (scenario section `[rig]`), SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RigSpec {
+    /// Which rig is built: both fingers (default) or the paper's one-finger set-up.
+    pub setup: RigSetup,
+    /// The one-finger rig's load cell stiffness along the pull (N/m): the object hangs on the
+    /// carriage through this spring, and the load cell reads k · deflection.
+    pub load_cell_stiffness_n_per_m: f64,
     /// How the object touches the phalanges.
     pub contact_model: ContactModel,
     /// Simulation time step (s); `None` takes the contact model's default (see
@@ -128,6 +161,8 @@ pub struct RigSpec {
 impl Default for RigSpec {
     fn default() -> Self {
         RigSpec {
+            setup: RigSetup::TwoFingers,
+            load_cell_stiffness_n_per_m: DEFAULT_LOAD_CELL_STIFFNESS_N_PER_M,
             contact_model: ContactModel::RollingDiscs,
             time_step_s: None,
             substeps: 4,
@@ -182,6 +217,11 @@ impl RigSpec {
     pub fn time_step(&self) -> f64 {
         self.time_step_s
             .unwrap_or(self.contact_model.default_time_step_s())
+    }
+
+    /// Whether this is the paper's one-finger set-up.
+    pub fn one_finger(&self) -> bool {
+        self.setup == RigSetup::OneFinger
     }
 
     /// The inner PGS iterations in use.

@@ -181,6 +181,7 @@ impl Scenario {
         let pull = ck.pull(&raw.pull, hand.finger_length_m());
         let analysis = ck.analysis(&raw.analysis);
         let mut rig = ck.rig(&raw.rig);
+        ck.one_finger_directions(&raw.pull, &rig);
         rig.fit_to(&hand);
         if !ck.problems.is_empty() {
             return Err(invalid(ck.problems));

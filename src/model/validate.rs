@@ -2,7 +2,7 @@
 //! section, every problem collected with its line, column, key, value and rule.
 
 use super::hand::{Actuation, Hand, MAX_PHALANGES};
-use super::rig_spec::{ContactModel, RigSpec};
+use super::rig_spec::{ContactModel, RigSetup, RigSpec};
 use super::scenario::{AnalysisSpec, Problem, PullSpec};
 use serde::de::IntoDeserializer;
 use serde::Deserialize;
@@ -34,6 +34,8 @@ pub(super) struct RawRig {
     phalanx_damping_per_s: Option<Spanned<f64>>,
     density_kg_per_m3: Option<Spanned<f64>>,
     depth_mm: Option<Spanned<f64>>,
+    setup: Option<Spanned<String>>,
+    load_cell_stiffness_n_per_mm: Option<Spanned<f64>>,
 }
 
 /// A list of number lists with their spans (`joint_limits_deg = [[min, max], ...]`).
@@ -590,7 +592,54 @@ impl Checker<'_> {
         if let Some(v) = &r.depth_mm {
             spec.depth_m = self.positive(v, "rig.depth_mm") * 1e-3;
         }
+        self.setup(r, &mut spec);
         spec
+    }
+
+    /// `setup`: `two_fingers` or `one_finger`, with `load_cell_stiffness_n_per_mm` (positive)
+    /// for, and only for, the one-finger set-up.
+    fn setup(&mut self, r: &RawRig, spec: &mut RigSpec) {
+        if let Some(m) = &r.setup {
+            let parsed: Result<RigSetup, serde::de::value::Error> =
+                RigSetup::deserialize(m.get_ref().as_str().into_deserializer());
+            match parsed {
+                Ok(setup) => spec.setup = setup,
+                Err(_) => self.push(
+                    m.span(),
+                    "rig.setup",
+                    "must be one of \"two_fingers\", \"one_finger\"",
+                ),
+            }
+        }
+        let key = "rig.load_cell_stiffness_n_per_mm";
+        if let Some(v) = &r.load_cell_stiffness_n_per_mm {
+            // N/mm to N/m.
+            spec.load_cell_stiffness_n_per_m = self.positive(v, key) / MM;
+            if !spec.one_finger() {
+                self.push(
+                    v.span(),
+                    key,
+                    "is used only with rig.setup = \"one_finger\"",
+                );
+            }
+        }
+    }
+
+    /// The one-finger set-up pulls along the symmetry line only: every direction must be 90°.
+    pub(super) fn one_finger_directions(&mut self, p: &RawPull, rig: &RigSpec) {
+        if !rig.one_finger() {
+            return;
+        }
+        for (i, d) in p.directions_deg.get_ref().iter().enumerate() {
+            let w = *d.get_ref();
+            if w.is_finite() && w != 90.0 {
+                self.push(
+                    d.span(),
+                    &format!("pull.directions_deg[{i}]"),
+                    format!("must be 90 degrees with rig.setup = \"one_finger\": the paper's rig moves the object only along the symmetry line, with no sideways freedom (W = {w} degrees)"),
+                );
+            }
+        }
     }
 
     /// An optional integer from 1 to `max`.

@@ -5,6 +5,7 @@
 
 pub mod junit;
 pub mod pull;
+pub mod repeats;
 pub mod statics;
 
 pub use junit::junit_xml;

@@ -72,7 +72,24 @@ pub struct RigWorld {
     torques: Vec<f64>,
     carriage: Option<(RigidBodyHandle, ImpulseJointHandle)>,
     palm_collider: ColliderHandle,
+    /// The one-finger set-up's load cell: the spring along the pull between carriage and object.
+    load_cell_spring: Option<LoadCellSpring>,
 }
+
+/// The one-finger set-up's load cell: a spring of stiffness k along e_u between the carriage and
+/// the object, which reads k · deflection.
+#[derive(Clone, Copy, Debug)]
+struct LoadCellSpring {
+    stiffness_n_per_m: f64,
+    /// e_u, the pull direction (world).
+    axis: Vec2,
+}
+
+/// Damping of the one-finger rig's load-cell spring, as a fraction of critical for the object's
+/// mass on it: spring-steel plates ring with little damping (a few per cent); at 2 % the
+/// transient a contact loss starts dies out within ~1 s of pull (1.8 mm) and the quasi-static
+/// reading is unaffected (the damping force is c · u̇, ~1e-4 N at 1.76 mm/s).
+pub const LOAD_CELL_DAMPING_RATIO: f64 = 0.02;
 
 /// Builds a [`RigWorld`]: the palm, then the left and right fingers, then the object, in this
 /// order (rapier's handles, and so the simulation, depend on it).
@@ -279,6 +296,10 @@ impl RigWorld {
         let mut phalanges = vec![Vec::new(), Vec::new()];
         let mut collider_to_phalanx = HashMap::new();
         for side in Side::BOTH {
+            // The paper's set-up has the right finger only; the carriage takes the left's place.
+            if spec.one_finger() && side == Side::Left {
+                continue;
+            }
             for (j, (body, col)) in b.finger(palm, side, pose).into_iter().enumerate() {
                 phalanges[side.index()].push(body);
                 collider_to_phalanx.insert(col, (side.index(), j));
@@ -298,6 +319,7 @@ impl RigWorld {
             torques: vec![0.0; b.n],
             carriage: None,
             palm_collider,
+            load_cell_spring: None,
         }
     }
 
@@ -313,6 +335,9 @@ impl RigWorld {
     pub fn apply_joint_torques(&mut self) {
         for side in Side::BOTH {
             let (f, s) = (side.index(), side.sign());
+            if self.phalanges[f].is_empty() {
+                continue; // the one-finger set-up's absent left finger
+            }
             let angles = self.drive.needs_angles().then(|| self.angles(f));
             self.drive
                 .joint_torques(f, angles.as_deref(), &mut self.torques);
@@ -523,6 +548,56 @@ impl RigWorld {
         self.carriage = Some((carriage, joint));
     }
 
+    /// The one-finger set-up's carriage (section 5.2, Fig. 4): a kinematic carriage at the
+    /// object's position, joined by a prismatic joint whose free axis is e_u = (cos W, sin W), so
+    /// that the object is held rigidly across W, and along it through the load cell's spring of
+    /// `stiffness_n_per_m` (rapier's force-based joint motor: an implicit spring, k in N/m,
+    /// damped at [`LOAD_CELL_DAMPING_RATIO`] of critical for the object's mass).
+    pub fn attach_load_cell(&mut self, angle_rad: f64, stiffness_n_per_m: f64) {
+        let p = self.world.bodies[self.object].translation();
+        let carriage = self.world.insert_body(
+            RigidBodyBuilder::kinematic_position_based()
+                .translation(p)
+                .can_sleep(false),
+        );
+        let axis = Vec2::new(angle_rad.cos(), angle_rad.sin());
+        let damping =
+            2.0 * LOAD_CELL_DAMPING_RATIO * (stiffness_n_per_m * self.object_mass_kg()).sqrt();
+        let joint = self.world.insert_impulse_joint(
+            carriage,
+            self.object,
+            PrismaticJointBuilder::new(gv(axis))
+                .local_anchor1(Vector::ZERO)
+                .local_anchor2(Vector::ZERO)
+                .motor_model(MotorModel::ForceBased)
+                .motor_position(0.0, stiffness_n_per_m as f32, damping as f32)
+                .contacts_enabled(false),
+        );
+        self.carriage = Some((carriage, joint));
+        self.load_cell_spring = Some(LoadCellSpring {
+            stiffness_n_per_m,
+            axis,
+        });
+    }
+
+    /// The object's mass: the axle and its discs, or the single disc (kg).
+    pub fn object_mass_kg(&self) -> f64 {
+        let discs: f64 = self
+            .discs
+            .iter()
+            .map(|&h| self.world.bodies[h].mass() as f64)
+            .sum();
+        self.world.bodies[self.object].mass() as f64 + discs
+    }
+
+    /// The one-finger rig's load-cell deflection along e_u: how far the carriage is ahead of
+    /// the object (m); `None` in the two-finger set-up.
+    pub fn load_cell_deflection_m(&self) -> Option<f64> {
+        let spring = self.load_cell_spring?;
+        let c = self.carriage_position()?;
+        Some((c - self.object_position()).dot(&spring.axis))
+    }
+
     /// Move the carriage to `position` by the end of the next step.
     pub fn move_carriage(&mut self, position: Vec2) {
         if let Some((c, _)) = self.carriage {
@@ -538,8 +613,21 @@ impl RigWorld {
 
     /// The load cell: the force the carriage's joint applies to the object (N, world frame).
     /// rapier's joint `impulses` are in body 1's joint frame, on body 1, and cover only the last
-    /// substep: F_object = −R(body1)·R(frame1)·impulses / (dt / substeps).
+    /// substep: F_object = −R(body1)·R(frame1)·impulses / (dt / substeps). In the one-finger
+    /// set-up the component along W is the real rig's reading instead, the spring's
+    /// k · deflection ([`RigWorld::load_cell_deflection_m`]); across W it is the joint's.
     pub fn load_cell(&self) -> Vec2 {
+        let joint = self.joint_load_cell();
+        match (self.load_cell_spring, self.load_cell_deflection_m()) {
+            (Some(s), Some(d)) => {
+                joint - s.axis * joint.dot(&s.axis) + s.axis * (s.stiffness_n_per_m * d)
+            }
+            _ => joint,
+        }
+    }
+
+    /// The carriage joint's constraint force on the object (N, world frame).
+    fn joint_load_cell(&self) -> Vec2 {
         let Some((c, j)) = self.carriage else {
             return Vec2::zeros();
         };

@@ -29,11 +29,13 @@ pub mod build;
 pub mod daq;
 pub mod drive;
 pub mod pull;
+pub mod repeat;
 
 pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 pub use daq::{Daq, DaqMean, Touch};
 pub use drive::{held_cable_tension_n, Drive};
 pub use pull::{run_pull, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, SNAP_REASON};
+pub use repeat::{Draws, LoadCellNoise, Perturbation};
 
 /// Why a rig run failed.
 #[derive(Debug, thiserror::Error)]
@@ -75,6 +77,14 @@ pub enum RigError {
         n: usize,
         /// The most the rig builds.
         max: usize,
+    },
+    /// The one-finger set-up starts at the static grasp equilibrium, and there is none.
+    #[error("scenario `{scenario}`: the one-finger set-up starts the object at the static grasp equilibrium, and the static model has none ({reason})")]
+    NoStartPosition {
+        /// The scenario's name.
+        scenario: String,
+        /// Why the static model has no grasp.
+        reason: String,
     },
     /// The caller's stop flag was raised (a signal).
     #[error("scenario `{scenario}`: interrupted at t = {time_s:.3} s (u = {u_mm:.3} mm)")]

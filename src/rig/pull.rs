@@ -6,11 +6,12 @@
 
 use super::build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 use super::daq::{touching_contacts, Daq, DaqMean, Touch};
+use super::repeat::{Draws, LoadCellNoise};
 use super::RigError;
 use crate::math::{peak, Vec2};
 use crate::model::{ContactEvent, Contacts, Hand, PullSpec, RigSpec, Stops};
 use crate::progress::{Progress, Silent, Task};
-use crate::statics::{Policy, StaticModel};
+use crate::statics::{find_grasp, Policy, StaticModel};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -175,6 +176,11 @@ pub struct PullSetup<'a> {
     pub stop: Option<&'a AtomicBool>,
     /// Where the pull reports its travel.
     pub progress: &'a dyn Progress,
+    /// One-finger set-up: where the carriage puts the object at the start, along e_u from the
+    /// static model's grasp equilibrium (m); 0 by default (a repeat's start offset).
+    pub start_offset_m: f64,
+    /// Noise added to every load-cell sample along W (a repeat's sensor noise); none by default.
+    pub load_cell_noise: Option<LoadCellNoise>,
 }
 
 impl<'a> PullSetup<'a> {
@@ -196,8 +202,30 @@ impl<'a> PullSetup<'a> {
             angle_rad,
             stop: None,
             progress: &Silent,
+            start_offset_m: 0.0,
+            load_cell_noise: None,
         }
     }
+}
+
+/// Where the object starts: held `start_gap_m` above the palm, or, in the one-finger set-up, at
+/// the static grasp equilibrium plus `start_offset_m` along e_u (the carriage puts it there).
+fn start_position(setup: &PullSetup, spec: &RigSpec) -> Result<Vec2, RigError> {
+    let hand = setup.hand;
+    if !spec.one_finger() {
+        return Ok(Vec2::new(
+            0.0,
+            setup.radius_m + hand.thickness_m + spec.start_gap_m,
+        ));
+    }
+    let grasp = find_grasp(&StaticModel::new(hand, setup.radius_m)).map_err(|reason| {
+        RigError::NoStartPosition {
+            scenario: setup.scenario.to_string(),
+            reason: reason.to_string(),
+        }
+    })?;
+    let eu = Vec2::new(setup.angle_rad.cos(), setup.angle_rad.sin());
+    Ok(grasp.state.position + eu * setup.start_offset_m)
 }
 
 /// Checks every step for a blow-up.
@@ -268,12 +296,17 @@ struct Run<'a> {
     /// Simulated time since the run started (s).
     t: f64,
     steps: u64,
+    /// The load cell's sensor noise, when asked for.
+    noise: Option<(f64, Draws)>,
 }
 
 /// What the pull stage starts from.
 struct Attached {
     /// The settled object centre (m).
     p0: Vec2,
+    /// Where the carriage's travel is counted from (m): p0 for two fingers, the carriage's
+    /// position in the one-finger set-up (ahead of the object by the load cell's deflection).
+    c0: Vec2,
     /// The touching phalanges there.
     touch: Touch,
     grasp_contacts: Contacts,
@@ -283,7 +316,8 @@ struct Attached {
 impl<'a> Run<'a> {
     /// Build the rig with the fingers closed on the object held just above the palm (their
     /// static contact configuration there), as when the cable is tensioned around a placed
-    /// object.
+    /// object. In the one-finger set-up the object is on the carriage from the start, at the
+    /// static grasp equilibrium (plus the start offset), hanging on the load cell's spring.
     fn start(setup: &'a PullSetup<'a>, spec: &'a RigSpec) -> Result<Run<'a>, RigError> {
         let hand = setup.hand;
         let n = hand.phalanges();
@@ -294,11 +328,15 @@ impl<'a> Run<'a> {
                 max: MAX_RIG_PHALANGES,
             });
         }
-        let start = Vec2::new(0.0, setup.radius_m + hand.thickness_m + spec.start_gap_m);
+        let start = start_position(setup, spec)?;
         let pose = StaticModel::new(hand, setup.radius_m)
             .solve(start, None, Policy::MostClosed)
             .ok()
             .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()]);
+        let mut rig = RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref());
+        if spec.one_finger() {
+            rig.attach_load_cell(setup.angle_rad, spec.load_cell_stiffness_n_per_m);
+        }
         Ok(Run {
             setup,
             spec,
@@ -306,10 +344,13 @@ impl<'a> Run<'a> {
                 scenario: setup.scenario,
                 spec,
             },
-            rig: RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref()),
+            rig,
             dt: spec.time_step(),
             t: 0.0,
             steps: 0,
+            noise: setup
+                .load_cell_noise
+                .map(|n| (n.sd_n, Draws::new(n.seed, n.stream))),
         })
     }
 
@@ -381,7 +422,9 @@ impl<'a> Run<'a> {
         self.rig.hold_actuators();
         self.rig.set_object_damping(0.0);
         self.rig.set_phalanx_damping(spec.phalanx_damping_per_s);
-        self.rig.attach_carriage(self.setup.angle_rad);
+        if !spec.one_finger() {
+            self.rig.attach_carriage(self.setup.angle_rad);
+        }
         let hold_steps = (spec.carriage_hold_s / self.dt).ceil() as u64;
         for _ in 0..hold_steps {
             self.step();
@@ -394,8 +437,13 @@ impl<'a> Run<'a> {
         let a0 = [self.rig.angles(0), self.rig.angles(1)];
         let t0 = [self.rig.drive().tension_n(0), self.rig.drive().tension_n(1)];
         touch.update_joints([&a0[0], &a0[1]], &joint_limits(self.setup.hand), t0);
+        let p0 = self.rig.object_position();
         Attached {
-            p0: self.rig.object_position(),
+            p0,
+            c0: match spec.one_finger() {
+                true => self.rig.carriage_position().unwrap_or(p0),
+                false => p0,
+            },
             grasp_contacts: touch.contacts(palm0.norm() > 0.0),
             touch,
             grasp_time_s: self.t,
@@ -418,8 +466,11 @@ impl<'a> Run<'a> {
         loop {
             log.pull_steps += 1;
             let tp = log.pull_steps as f64 * self.dt;
-            let u_cmd = setup.speed_m_per_s * tp;
-            self.rig.move_carriage(log.a.p0 + log.eu * u_cmd);
+            let u_cmd = match self.spec.one_finger() {
+                true => ramped_travel_m(setup.speed_m_per_s, tp),
+                false => setup.speed_m_per_s * tp,
+            };
+            self.rig.move_carriage(log.a.c0 + log.eu * u_cmd);
             self.step();
             daq.add(log.reading(&self.rig, tp, u_cmd));
             let t_run = log.a.grasp_time_s + tp;
@@ -436,7 +487,10 @@ impl<'a> Run<'a> {
             let (contacts, palm) = self.rig.contacts();
             self.watch
                 .check(&self.rig, t_run, u_cmd, max_penetration(&contacts))?;
-            let Some(mean) = daq.take() else { continue };
+            let Some(mut mean) = daq.take() else { continue };
+            if let Some((sd_n, draws)) = &mut self.noise {
+                mean.force_u_n += *sd_n * draws.normal();
+            }
             let s = log.sample(&self.rig, mean, contacts, palm.norm());
             sink.sample(&s)?;
             log.progress(u_cmd);
@@ -445,6 +499,23 @@ impl<'a> Run<'a> {
                 return Ok((end, log));
             }
         }
+    }
+}
+
+/// How long the one-finger rig's linear motor takes to reach its speed (s), at constant
+/// acceleration: a step in the carriage's speed would ring the object on the load cell's spring
+/// with an amplitude of k v / ω (0.2 N at 20 N/mm); over 0.25 s, about seven periods of that
+/// spring, the ringing left is under 0.01 N.
+pub const CARRIAGE_RAMP_S: f64 = 0.25;
+
+/// The one-finger rig's commanded travel `t_s` after the pull starts (m): constant acceleration
+/// to `speed` over [`CARRIAGE_RAMP_S`], then constant speed.
+pub fn ramped_travel_m(speed_m_per_s: f64, t_s: f64) -> f64 {
+    let ramp = CARRIAGE_RAMP_S;
+    if t_s < ramp {
+        speed_m_per_s * t_s * t_s / (2.0 * ramp)
+    } else {
+        speed_m_per_s * (t_s - ramp / 2.0)
     }
 }
 

@@ -268,8 +268,10 @@ impl RrdRecorder {
             let (fi, sgn) = (side.index(), side.sign());
             let mut joint = Vec2::new(sgn * self.hand.half_palm_width_m, 0.0);
             let mut phi = 0.0;
-            for (j, &l) in self.hand.phalanx_lengths_m.iter().enumerate() {
-                phi += s.angles_rad[fi][j];
+            // Only the fingers built: the one-finger set-up has no left finger (no angles).
+            let lengths = self.hand.phalanx_lengths_m.iter().zip(&s.angles_rad[fi]);
+            for (j, (&l, &theta)) in lengths.enumerate() {
+                phi += theta;
                 let e = Vec2::new(sgn * phi.cos(), phi.sin());
                 let nrm = Vec2::new(-e.y * sgn, e.x * sgn);
                 let c = [

@@ -8,9 +8,11 @@
 //! on every sample point; contact changes are located by bisection to `event_tol_m`, and the end
 //! (no stable equilibrium with feasible fingers) by step halving to the same tolerance.
 
+mod share;
 mod summary;
 mod track;
 
+pub use share::right_finger_only;
 pub use summary::{
     hold_summary, weakest_direction, weakest_grid_rad, BoundaryLimit, HoldSummary, WeakestDirection,
 };
