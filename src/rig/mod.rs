@@ -14,7 +14,11 @@
 //! stiffness ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to), measured in the README). The object is either coaxial rolling discs on an
 //! axle (as built in the paper's rig) or one frictionless disc; a kinematic carriage pulls it along
 //! W at the scenario's speed, leaving it free across W, and the load cell reads the prismatic
-//! joint's constraint force.
+//! joint's constraint force. In the paper's one-finger set-up (`[rig] setup = "one_finger"`)
+//! only the right finger is built (the `[left, right]` arrays keep an empty left finger), the
+//! carriage holds the object from the start, rigidly across W and through the load cell's
+//! spring along it, and the load cell reads k · deflection ([`RigWorld::attach_load_cell`]);
+//! [`repeat`] draws the seeded perturbations of repeated measurements.
 //!
 //! rapier2d computes in f32; handrig converts to f64 at this boundary.
 //!
@@ -24,6 +28,7 @@
 //! | [`drive`] | the joint torques each step: the cable law and the return springs |
 //! | [`daq`] | the load cell's sample averaging and the contact hysteresis |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
+//! | [`repeat`] | a repeated measurement's seeded perturbations: start, tension, sensor noise |
 
 pub mod build;
 pub mod daq;
