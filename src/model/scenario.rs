@@ -187,6 +187,7 @@ impl Scenario {
         let pull = ck.pull(&raw.pull, hand.finger_length_m());
         let analysis = ck.analysis(&raw.analysis);
         let mut rig = ck.rig(&raw.rig);
+        ck.one_finger_directions(&raw.pull, &rig);
         rig.fit_to(&hand);
         let object_mass_kg = ck.object_mass(&raw.object.mass_g);
         let accelerate = ck.accelerate(&raw.accelerate, object_radius_m);

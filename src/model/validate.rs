@@ -3,7 +3,7 @@
 
 use super::accelerate_spec::RawAccelerate;
 use super::hand::{Actuation, Hand, MAX_PHALANGES};
-use super::rig_spec::{ContactModel, RigSpec, MAX_FRICTION_COEFFICIENT};
+use super::rig_spec::{ContactModel, RigSetup, RigSpec, MAX_FRICTION_COEFFICIENT};
 use super::scenario::{AnalysisSpec, Problem, PullSpec};
 use serde::de::IntoDeserializer;
 use serde::Deserialize;
@@ -39,6 +39,8 @@ pub(super) struct RawRig {
     depth_mm: Option<Spanned<f64>>,
     friction_coefficient: Option<Spanned<f64>>,
     palm_friction_coefficient: Option<Spanned<f64>>,
+    setup: Option<Spanned<String>>,
+    load_cell_stiffness_n_per_mm: Option<Spanned<f64>>,
 }
 
 /// A list of number lists with their spans (`joint_limits_deg = [[min, max], ...]`).
@@ -597,6 +599,7 @@ impl Checker<'_> {
             spec.depth_m = self.positive(v, "rig.depth_mm") * 1e-3;
         }
         self.friction(r, &mut spec);
+        self.setup(r, &mut spec);
         spec
     }
 
@@ -633,6 +636,52 @@ impl Checker<'_> {
             match i {
                 0 => spec.friction_coefficient = mu,
                 _ => spec.palm_friction_coefficient = Some(mu),
+            }
+        }
+    }
+
+    /// `setup`: `two_fingers` or `one_finger`, with `load_cell_stiffness_n_per_mm` (positive)
+    /// for, and only for, the one-finger set-up.
+    fn setup(&mut self, r: &RawRig, spec: &mut RigSpec) {
+        if let Some(m) = &r.setup {
+            let parsed: Result<RigSetup, serde::de::value::Error> =
+                RigSetup::deserialize(m.get_ref().as_str().into_deserializer());
+            match parsed {
+                Ok(setup) => spec.setup = setup,
+                Err(_) => self.push(
+                    m.span(),
+                    "rig.setup",
+                    "must be one of \"two_fingers\", \"one_finger\"",
+                ),
+            }
+        }
+        let key = "rig.load_cell_stiffness_n_per_mm";
+        if let Some(v) = &r.load_cell_stiffness_n_per_mm {
+            // N/mm to N/m.
+            spec.load_cell_stiffness_n_per_m = self.positive(v, key) / MM;
+            if !spec.one_finger() {
+                self.push(
+                    v.span(),
+                    key,
+                    "is used only with rig.setup = \"one_finger\"",
+                );
+            }
+        }
+    }
+
+    /// The one-finger set-up pulls along the symmetry line only: every direction must be 90°.
+    pub(super) fn one_finger_directions(&mut self, p: &RawPull, rig: &RigSpec) {
+        if !rig.one_finger() {
+            return;
+        }
+        for (i, d) in p.directions_deg.get_ref().iter().enumerate() {
+            let w = *d.get_ref();
+            if w.is_finite() && w != 90.0 {
+                self.push(
+                    d.span(),
+                    &format!("pull.directions_deg[{i}]"),
+                    format!("must be 90 degrees with rig.setup = \"one_finger\": the paper's rig moves the object only along the symmetry line, with no sideways freedom (W = {w} degrees)"),
+                );
             }
         }
     }

@@ -8,6 +8,7 @@ pub mod accelerate;
 pub mod engine;
 pub mod junit;
 pub mod pull;
+pub mod repeats;
 pub mod statics;
 
 pub use junit::junit_xml;

@@ -157,8 +157,10 @@ fn hold(run: &mut Run) -> Attached {
         run.step();
     }
     let (touch, grasp_contacts) = run.touch_now();
+    let p0 = run.rig.object_position();
     Attached {
-        p0: run.rig.object_position(),
+        p0,
+        c0: p0,
         grasp_contacts,
         touch,
         grasp_time_s: run.t,

@@ -14,7 +14,11 @@
 //! stiffness ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to), measured in the README). The object is either coaxial rolling discs on an
 //! axle (as built in the paper's rig) or one frictionless disc; a kinematic carriage pulls it along
 //! W at the scenario's speed, leaving it free across W, and the load cell reads the prismatic
-//! joint's constraint force.
+//! joint's constraint force. In the paper's one-finger set-up (`[rig] setup = "one_finger"`)
+//! only the right finger is built (the `[left, right]` arrays keep an empty left finger), the
+//! carriage holds the object from the start, rigidly across W and through the load cell's
+//! spring along it, and the load cell reads k · deflection ([`RigWorld::attach_load_cell`]);
+//! [`repeat`] draws the seeded perturbations of repeated measurements.
 //!
 //! rapier2d computes in f32; handrig converts to f64 at this boundary.
 //!
@@ -26,6 +30,7 @@
 //! | [`friction`] | closed-form checks of the Coulomb friction: drag, stick, slip |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
 //! | [`accelerate`] | the EURON holding test: grasp → hold → the palm accelerated until the loss |
+//! | [`repeat`] | a repeated measurement's seeded perturbations: start, tension, sensor noise |
 
 pub mod accelerate;
 pub mod build;
@@ -33,6 +38,7 @@ pub mod daq;
 pub mod drive;
 pub mod friction;
 pub mod pull;
+pub mod repeat;
 
 pub use accelerate::{run_accelerate, AccelerateEnd, AccelerateRun, AccelerateSetup, PalmState};
 pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
@@ -41,6 +47,7 @@ pub use drive::{held_cable_tension_n, Drive};
 pub use pull::{
     run_pull, settle_grasp, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, SNAP_REASON,
 };
+pub use repeat::{Draws, LoadCellNoise, Perturbation};
 
 /// Why a rig run failed.
 #[derive(Debug, thiserror::Error)]
@@ -82,6 +89,14 @@ pub enum RigError {
         n: usize,
         /// The most the rig builds.
         max: usize,
+    },
+    /// The one-finger set-up starts at the static grasp equilibrium, and there is none.
+    #[error("scenario `{scenario}`: the one-finger set-up starts the object at the static grasp equilibrium, and the static model has none ({reason})")]
+    NoStartPosition {
+        /// The scenario's name.
+        scenario: String,
+        /// Why the static model has no grasp.
+        reason: String,
     },
     /// The caller's stop flag was raised (a signal).
     #[error("scenario `{scenario}`: interrupted at t = {time_s:.3} s (u = {u_mm:.3} mm)")]
