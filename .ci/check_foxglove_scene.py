@@ -150,18 +150,21 @@ def check_object(msgs, carriage):
     return worst
 
 
-def main(path):
+def main(path, one_finger=False):
     msgs, carriage = read(path)
     check_times(msgs)
     frames, entities = check_frames(msgs)
     worst = check_object(msgs, carriage)
     assert len(msgs["/rig/scene"]) == 1, "the fixed geometry once"
     ids = sorted(e.id for e in msgs["/rig/scene"][0][1].entities)
-    assert {"palm", "object", "carriage", "phalanx_L1", "phalanx_R1"} <= set(ids), ids
+    expected = {"palm", "object", "carriage", "phalanx_R1"} | (set() if one_finger else {"phalanx_L1"})
+    assert expected <= set(ids), ids
+    assert one_finger != ("phalanx_L1" in ids), f"one finger: {one_finger}, entities {ids}"
     counts = {t: len(ms) for t, ms in msgs.items()}
     print(f"foxglove scene: {counts} decoded with foxglove-schemas-protobuf; frames {frames};")
     print(f"  {entities} entities reach world; the object within {worst * 1e3:.2e} um of /rig/carriage")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    # FILE [--one-finger]: the one-finger set-up's recording has the right finger only.
+    main(sys.argv[1], "--one-finger" in sys.argv[2:])

@@ -386,6 +386,7 @@ impl<'a> PullTest<'a> {
             angle_rad: angle_deg.to_radians(),
             depth_m: self.scenario.rig.depth_m,
             rolling_discs: self.scenario.rig.contact_model == ContactModel::RollingDiscs,
+            one_finger: self.scenario.rig.one_finger(),
         };
         let target = dir.join(format!("{stem}.mcap"));
         let mcap = McapRecorder::create(&target, self.request.force, &scene)?;

@@ -145,19 +145,22 @@ fn a_recording_has_every_channel_schema_and_message() {
 
 #[test]
 fn the_same_scenario_records_the_same_messages() {
-    let dir = tmp("det");
-    let scen = short_scenario(&dir);
-    let a = pull(&scen, &dir.join("a"), &[]);
-    let b = pull(&scen, &dir.join("b"), &[]);
-    let ra = read_recording(Path::new(a["runs"][0]["recording"].as_str().unwrap())).unwrap();
-    let rb = read_recording(Path::new(b["runs"][0]["recording"].as_str().unwrap())).unwrap();
-    assert_eq!(ra.topics, rb.topics, "message data differ between two runs");
-    assert_eq!(
-        ra.binary, rb.binary,
-        "3D scene messages differ between two runs"
-    );
-    assert_eq!(ra.metadata, rb.metadata);
-    assert_eq!(a["runs"][0]["rig"], b["runs"][0]["rig"]);
+    // Frictionless rolling discs (the default) and Coulomb friction.
+    for (k, extra) in [&[][..], &["--contact-model", "coulomb"][..]]
+        .iter()
+        .enumerate()
+    {
+        let dir = tmp(&format!("det{k}"));
+        let scen = short_scenario(&dir);
+        let a = pull(&scen, &dir.join("a"), extra);
+        let b = pull(&scen, &dir.join("b"), extra);
+        let ra = read_recording(Path::new(a["runs"][0]["recording"].as_str().unwrap())).unwrap();
+        let rb = read_recording(Path::new(b["runs"][0]["recording"].as_str().unwrap())).unwrap();
+        assert_eq!(ra.topics, rb.topics, "{extra:?}: message data differ");
+        assert_eq!(ra.binary, rb.binary, "{extra:?}: 3D scene messages differ");
+        assert_eq!(ra.metadata, rb.metadata);
+        assert_eq!(a["runs"][0]["rig"], b["runs"][0]["rig"]);
+    }
 }
 
 #[test]

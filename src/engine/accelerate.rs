@@ -131,6 +131,13 @@ pub enum AccelerateError {
         /// The MCAP recording so far, when one was written.
         recording: Option<PathBuf>,
     },
+    /// The scenario is the one-finger set-up, whose carriage holds the object: the acceleration
+    /// test needs the two fingers to hold it alone.
+    #[error("scenario `{scenario}`: the acceleration test needs rig.setup = \"two_fingers\": in the one-finger set-up the carriage, not the hand, holds the object across W")]
+    OneFinger {
+        /// The scenario's name.
+        scenario: String,
+    },
     /// A recording could not be written.
     #[error(transparent)]
     Record(#[from] RecordError),
@@ -144,6 +151,11 @@ pub fn run_accelerate_test(
     let mut scenario = s.clone();
     if let Some(m) = req.contact_model {
         scenario.rig.contact_model = m;
+    }
+    if scenario.rig.one_finger() {
+        return Err(AccelerateError::OneFinger {
+            scenario: scenario.name.clone(),
+        });
     }
     if let Some(j) = req.jerk_m_per_s3 {
         if !(j.is_finite() && j > 0.0) {
@@ -270,6 +282,7 @@ impl Test<'_> {
             angle_rad: angle_deg.to_radians(),
             depth_m: self.s.rig.depth_m,
             rolling_discs: self.s.rig.contact_model == ContactModel::RollingDiscs,
+            one_finger: false,
         };
         let target = dir.join(format!("{stem}.mcap"));
         let mut mcap = McapRecorder::create(&target, self.req.force, &scene)?;

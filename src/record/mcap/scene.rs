@@ -53,6 +53,8 @@ pub struct McapScene {
     pub depth_m: f64,
     /// Rolling discs (one per phalanx) rather than one frictionless disc.
     pub rolling_discs: bool,
+    /// Only the right finger is built (the paper's one-finger set-up).
+    pub one_finger: bool,
 }
 
 /// A timestamp of simulation time (s): no wall clock, so two runs give identical messages.
@@ -104,7 +106,9 @@ fn transform(t: &Timestamp, parent: &str, child: &str, at: Vec2, angle: f64) -> 
         timestamp: Some(*t),
         parent_frame_id: parent.into(),
         child_frame_id: child.into(),
-        translation: v3(f32ish(at.x), f32ish(at.y), 0.0),
+        // f64 as the samples carry them: far from the origin (the acceleration test's palm) f32
+        // would move a frame by micrometres.
+        translation: v3(at.x, at.y, 0.0),
         rotation: about_z(angle),
     }
 }
@@ -238,7 +242,10 @@ impl McapScene {
             color: rgba([150, 150, 150], 0.9),
         });
         let mut entities = vec![palm];
-        for side in Side::BOTH {
+        let built = Side::BOTH
+            .into_iter()
+            .filter(|&side| !self.one_finger || side == Side::Right);
+        for side in built {
             for j in 0..self.hand.phalanges() {
                 entities.push(self.phalanx(&t, side, j));
             }
