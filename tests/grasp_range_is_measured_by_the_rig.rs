@@ -1,7 +1,7 @@
 //! `handrig grasp-range`: the rig's own ability to grasp. Frictionless, its largest held radius
 //! is the static model's r_max within the paper's 1 mm grid; the JSON carries both sides.
 
-use handrig::engine::{rig_grasp_range, Verdict};
+use handrig::engine::{rig_grasp_range, Start, Verdict};
 use handrig::{ContactModel, Scenario};
 use std::process::Command;
 
@@ -9,7 +9,7 @@ use std::process::Command;
 fn frictionless_the_rig_holds_up_to_the_static_r_max() {
     let mut s = Scenario::builtin_default();
     s.rig.contact_model = ContactModel::Frictionless;
-    let out = rig_grasp_range(&s, Some([60e-3, 90e-3]), true);
+    let out = rig_grasp_range(&s, Some([60e-3, 90e-3]), Start::StaticPose);
     let st = out.static_search.r_max_m.unwrap();
     let rig = out
         .r_max_m

@@ -3,7 +3,7 @@
 use super::{check_directions, load};
 use anyhow::{bail, Result};
 use clap::Args;
-use handrig::engine::{f_h_against_mu, rig_grasp_range, DEFAULT_MUS};
+use handrig::engine::{f_h_against_mu, rig_grasp_range, Start, DEFAULT_MUS};
 use handrig::figures::write_line_figure;
 use handrig::report::engine::{friction_json, friction_table};
 use handrig::{ContactModel, MAX_FRICTION_COEFFICIENT};
@@ -26,10 +26,10 @@ pub struct GraspRangeArgs {
     /// Largest radius to try (mm); default 5 mm above the static model's r_max.
     #[arg(long)]
     to_mm: Option<f64>,
-    /// Start each grasp from straight, open fingers instead of the static model's pose around
-    /// the object (the pull's start).
-    #[arg(long)]
-    open_start: bool,
+    /// Where the fingers start: the static model's pose around the object (the pull's start),
+    /// straight and open, or both (open fingers again where the static pose does not hold).
+    #[arg(long, value_enum, default_value = "both")]
+    start: Start,
 }
 
 pub fn grasp_range(a: &GraspRangeArgs) -> Result<ExitCode> {
@@ -47,7 +47,7 @@ pub fn grasp_range(a: &GraspRangeArgs) -> Result<ExitCode> {
             Some([lo * 1e-3, hi * 1e-3])
         }
     };
-    let out = rig_grasp_range(&scn, range, !a.open_start);
+    let out = rig_grasp_range(&scn, range, a.start);
     let model = scn.rig.contact_model.to_string();
     if a.json {
         println!(

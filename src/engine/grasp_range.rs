@@ -25,6 +25,8 @@ pub const NUDGE_REL: f64 = 0.2;
 pub const NUDGE_S: f64 = 0.3;
 /// How long the grasp has to recover after the push (s).
 pub const RECOVER_S: f64 = 1.5;
+/// A settled object further than this from the symmetry axis is held off it (m).
+pub const OFF_AXIS_M: f64 = 1e-3;
 /// A grasp held by friction may keep the nudged object where the push left it, calm, if that is
 /// within this distance of where it settled (m).
 pub const FRICTION_HOLD_M: f64 = 3e-3;
@@ -47,6 +49,13 @@ pub enum Verdict {
     Held,
     /// Settled and stable, but only the distal phalanges touch it: a pinch, not a grasp.
     PinchOnly,
+    /// Settled and stable, but off the symmetry axis by more than [`OFF_AXIS_M`] (pushed
+    /// against one finger, often on the palm): a hold the static model, which searches the
+    /// symmetry axis, does not count.
+    OffAxis {
+        /// The settled X (mm).
+        x_mm: f64,
+    },
     /// Settled, but the nudge moved it away for good (by `moved_mm`) or out of the hand.
     Unstable {
         /// How far from its settled position the object ended (mm).
@@ -66,11 +75,27 @@ pub enum Verdict {
     },
 }
 
+/// Where the fingers start before they close on the object.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+#[value(rename_all = "snake_case")]
+pub enum Start {
+    /// Around the object as the static model poses them there (the pull's start).
+    StaticPose,
+    /// Straight and open.
+    Open,
+    /// The static pose, and where that does not hold the object, open fingers again: as an
+    /// experimenter places an object a second time.
+    Both,
+}
+
 /// One radius on the grid.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct RadiusTrial {
     /// r_obj (mm).
     pub r_mm: f64,
+    /// The start the verdict is from.
+    pub start: Start,
     /// What the rig did.
     #[serde(flatten)]
     pub verdict: Verdict,
@@ -91,9 +116,9 @@ pub struct RigGraspRange {
     pub r_max_m: Option<f64>,
     /// Eq. 1 over that run.
     pub q_grasp: f64,
-    /// r_min, r_max (m) and Q_grasp of the unbroken run when stable pinches count too (with
-    /// friction a pinch can hold; frictionless it cannot).
-    pub with_pinches: (Option<f64>, Option<f64>, f64),
+    /// r_min, r_max (m) and Q_grasp of the unbroken run when every stable hold counts: pinches
+    /// (with friction a pinch can hold; frictionless it cannot) and holds off the symmetry axis.
+    pub any_hold: (Option<f64>, Option<f64>, f64),
     /// The static model's radius search on the same grid.
     pub static_search: RadiusSearch,
 }
@@ -118,31 +143,29 @@ pub fn grid(s: &Scenario, search: &RadiusSearch, range_m: Option<[f64; 2]>) -> V
 }
 
 /// The rig's ability to grasp of `s`'s hand over the radii of [`grid`], in parallel.
-pub fn rig_grasp_range(
-    s: &Scenario,
-    range_m: Option<[f64; 2]>,
-    closed_start: bool,
-) -> RigGraspRange {
+pub fn rig_grasp_range(s: &Scenario, range_m: Option<[f64; 2]>, start: Start) -> RigGraspRange {
     let step = s.analysis.radius_step_m;
     let static_search = radius_search(&s.hand, s.object_radius_m, step);
     let radii = grid(s, &static_search, range_m);
-    let trials: Vec<RadiusTrial> = radii
-        .par_iter()
-        .map(|&r| trial(s, r, closed_start))
-        .collect();
+    let trials: Vec<RadiusTrial> = radii.par_iter().map(|&r| trial_from(s, r, start)).collect();
     let own = trials
         .iter()
         .position(|t| (t.r_mm * 1e-3 - s.object_radius_m).abs() < 0.25 * step);
     let held = |t: &RadiusTrial| t.verdict == Verdict::Held;
-    let held_or_pinched = |t: &RadiusTrial| held(t) || t.verdict == Verdict::PinchOnly;
+    let any = |t: &RadiusTrial| {
+        matches!(
+            t.verdict,
+            Verdict::Held | Verdict::PinchOnly | Verdict::OffAxis { .. }
+        )
+    };
     let (r_min_m, r_max_m, q_grasp) = run_around(s, &trials, own, held);
-    let with_pinches = run_around(s, &trials, own, held_or_pinched);
+    let any_hold = run_around(s, &trials, own, any);
     RigGraspRange {
         trials,
         r_min_m,
         r_max_m,
         q_grasp,
-        with_pinches,
+        any_hold,
         static_search,
     }
 }
@@ -176,10 +199,39 @@ fn run_around(
     )
 }
 
-/// One radius: settle, touch, nudge.
-pub fn trial(s: &Scenario, radius_m: f64, closed_start: bool) -> RadiusTrial {
+/// One radius from `start`: with [`Start::Both`], the static pose first and open fingers where
+/// that does not hold (or pinch) the object.
+pub fn trial_from(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
+    let holds = |t: &RadiusTrial| {
+        matches!(
+            t.verdict,
+            Verdict::Held | Verdict::PinchOnly | Verdict::OffAxis { .. }
+        )
+    };
+    match start {
+        Start::Both => {
+            let first = trial(s, radius_m, Start::StaticPose);
+            if holds(&first) {
+                return first;
+            }
+            let second = trial(s, radius_m, Start::Open);
+            if holds(&second) {
+                second
+            } else {
+                first
+            }
+        }
+        one => trial(s, radius_m, one),
+    }
+}
+
+/// One radius from the static pose or open fingers: settle, touch, nudge.
+fn trial(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
+    let closed_start = start == Start::StaticPose;
     let mut out = RadiusTrial {
-        r_mm: radius_m * 1e3,
+        // On the grid: no trace of the metres' rounding in the report.
+        r_mm: (radius_m * 1e9).round() / 1e6,
+        start,
         verdict: Verdict::Ejected,
         contacts: None,
         settled_mm: None,
@@ -246,6 +298,9 @@ pub fn trial(s: &Scenario, radius_m: f64, closed_start: bool) -> RadiusTrial {
             Verdict::Ejected
         }
         Ok(_) if pinch_only(&contacts) => Verdict::PinchOnly,
+        Ok(_) if settled.x.abs() > OFF_AXIS_M => Verdict::OffAxis {
+            x_mm: settled.x * 1e3,
+        },
         Ok(_) => Verdict::Held,
     };
     out

@@ -15,4 +15,4 @@ pub mod friction;
 pub mod grasp_range;
 
 pub use friction::{f_h_against_mu, FrictionPull, FrictionRow, FrictionStudyError, DEFAULT_MUS};
-pub use grasp_range::{rig_grasp_range, RadiusTrial, RigGraspRange, Verdict};
+pub use grasp_range::{rig_grasp_range, RadiusTrial, RigGraspRange, Start, Verdict};

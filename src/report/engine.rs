@@ -24,6 +24,7 @@ fn verdict_label(v: &Verdict) -> String {
     match v {
         Verdict::Held => "held".into(),
         Verdict::PinchOnly => "pinch only".into(),
+        Verdict::OffAxis { x_mm } => format!("held off the axis (X = {x_mm:.1} mm)"),
         Verdict::Unstable { moved_mm } => format!("unstable (nudged {moved_mm:.1} mm away)"),
         Verdict::Ejected => "ejected".into(),
         Verdict::NotSettled { speed_mm_per_s } => {
@@ -43,10 +44,10 @@ impl RigGraspRange {
                 "r_min_mm": mm_opt(self.r_min_m),
                 "r_max_mm": mm_opt(self.r_max_m),
                 "q_grasp": self.q_grasp,
-                "with_pinches": {
-                    "r_min_mm": mm_opt(self.with_pinches.0),
-                    "r_max_mm": mm_opt(self.with_pinches.1),
-                    "q_grasp": self.with_pinches.2,
+                "any_hold": {
+                    "r_min_mm": mm_opt(self.any_hold.0),
+                    "r_max_mm": mm_opt(self.any_hold.1),
+                    "q_grasp": self.any_hold.2,
                 },
                 "radii": self.trials,
             },
@@ -103,11 +104,11 @@ impl RigGraspRange {
             100.0 * self.q_grasp,
             100.0 * st.q_grasp
         );
-        let (a, b, q) = self.with_pinches;
+        let (a, b, q) = self.any_hold;
         if (a, b) != (self.r_min_m, self.r_max_m) {
             let _ = writeln!(
                 s,
-                "with stable pinches: r_obj {} to {} mm, Q_grasp {:.0} %",
+                "counting pinches and holds off the axis: r_obj {} to {} mm, Q_grasp {:.0} %",
                 v(a),
                 v(b),
                 100.0 * q
