@@ -25,6 +25,6 @@ fn main() {
     );
     println!(
         "cargo:rustc-env=HANDRIG_RERUN_VERSION={}",
-        locked_version(&lock, "rerun")
+        locked_version(&lock, "re_sdk")
     );
 }

@@ -5,10 +5,9 @@
 use super::{outline_color, p, ARROW_MM_PER_N};
 use crate::rig::RigSample;
 use rerun::log::TimeColumn;
-use rerun::{
-    Arrows2D, Color, Ellipses2D, LineStrips2D, Points2D, RecordingStream, RecordingStreamResult,
-    Scalars,
-};
+use re_sdk_types::archetypes::{Arrows2D, Ellipses2D, LineStrips2D, Points2D, Scalars};
+use re_sdk_types::components::Color;
+use rerun::{RecordingStream, RecordingStreamResult};
 
 /// Every sample's values, per entity.
 #[derive(Default)]

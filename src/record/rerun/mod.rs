@@ -27,10 +27,11 @@ use columns::Columns;
 use rerun::blueprint::{
     Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
 };
-use rerun::{
-    Arrows2D, Boxes2D, Color, Ellipses2D, LineStrips2D, Points2D, RecordingStream,
-    RecordingStreamBuilder, Scalars, SeriesLines, TextDocument,
+use re_sdk_types::archetypes::{
+    Arrows2D, Boxes2D, Ellipses2D, LineStrips2D, Points2D, Scalars, SeriesLines, TextDocument,
 };
+use re_sdk_types::components::Color;
+use rerun::{RecordingStream, RecordingStreamBuilder};
 use std::path::{Path, PathBuf};
 
 /// The Rerun SDK version the recordings are written with (the viewer must match), read from
