@@ -4,9 +4,9 @@
 
 use super::{outline_color, p, ARROW_MM_PER_N};
 use crate::rig::RigSample;
-use rerun::log::TimeColumn;
 use re_sdk_types::archetypes::{Arrows2D, Ellipses2D, LineStrips2D, Points2D, Scalars};
 use re_sdk_types::components::Color;
+use rerun::log::TimeColumn;
 use rerun::{RecordingStream, RecordingStreamResult};
 
 /// Every sample's values, per entity.
@@ -35,6 +35,11 @@ pub(super) struct Columns {
 }
 
 impl Columns {
+    /// The last sample's displacement (µm), if any.
+    pub(super) fn last_u_um(&self) -> Option<i64> {
+        self.u_um.last().copied()
+    }
+
     /// Keep one sample: its phalanx outlines and the static force at its displacement.
     pub(super) fn push(
         &mut self,

@@ -15,6 +15,7 @@
 //! each phalanx in its colour ([`phalanx_rgb`]), the recording named after
 //! its id.
 
+use super::QUASI_STATIC_END_KEY;
 use super::{phalanx_rgb, HANDRIG_VERSION, RAPIER_VERSION};
 use super::{publish, temp_path, Format, Outcome, Published, RecordError, Recorder};
 use crate::math::Vec2;
@@ -24,13 +25,15 @@ use crate::statics::HoldCurve;
 mod columns;
 
 use columns::Columns;
-use rerun::blueprint::{
-    Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
-};
 use re_sdk_types::archetypes::{
     Arrows2D, Boxes2D, Ellipses2D, LineStrips2D, Points2D, Scalars, SeriesLines, TextDocument,
 };
+use re_sdk_types::blueprint::components::{LoopMode, PlayState};
 use re_sdk_types::components::Color;
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, Horizontal, Spatial2DView, TimePanel, TimeSeriesView, Vertical,
+};
+use rerun::time::TimeInt;
 use rerun::{RecordingStream, RecordingStreamBuilder};
 use std::path::{Path, PathBuf};
 
@@ -54,7 +57,17 @@ fn rr_err(path: &Path, e: impl std::fmt::Display) -> RecordError {
     }
 }
 
-fn blueprint() -> Blueprint {
+/// The viewer's layout; with `replay_um`, the time panel plays that range of the displacement
+/// timeline in a loop, so that the recording opens on the pull rather than its last frame.
+fn blueprint(replay_um: Option<[i64; 2]>) -> Blueprint {
+    let mut time = TimePanel::new().with_timeline("u_um");
+    if let Some([a, b]) = replay_um {
+        time = time
+            .with_time_selection(TimeInt::new_temporal(a)..=TimeInt::new_temporal(b))
+            .with_loop_mode(LoopMode::Selection)
+            .with_play_state(PlayState::Playing)
+            .with_fps(REPLAY_UM_PER_S);
+    }
     Blueprint::new(
         Horizontal::new([
             Spatial2DView::new("Rig").with_origin("rig").into(),
@@ -78,8 +91,30 @@ fn blueprint() -> Blueprint {
     )
     .with_auto_views(false)
     // The paper plots force against displacement: open on the displacement timeline (µm).
-    .with_time_panel(TimePanel::new().with_timeline("u_um"))
+    .with_time_panel(time)
 }
+
+/// Make `b` the recording's active and default blueprint.
+fn send_blueprint(rec: &RecordingStream, b: Blueprint) -> rerun::RecordingStreamResult<()> {
+    b.send(
+        rec,
+        BlueprintActivation {
+            make_active: true,
+            make_default: true,
+        },
+    )
+}
+
+/// What the viewer replays of a finished pull: from the start to 5 mm past the end of its
+/// quasi-static part (the snap or the release), within the recorded travel (µm).
+fn replay_range_um(outcome: &Outcome, last_u_um: Option<i64>) -> Option<[i64; 2]> {
+    let end_mm: f64 = outcome.metadata.get(QUASI_STATIC_END_KEY)?.parse().ok()?;
+    let last = last_u_um?;
+    Some([0, ((end_mm * 1e3) as i64 + 5_000).min(last)])
+}
+
+/// The replay's speed on the displacement timeline (µm per second of viewing): 10 mm/s.
+const REPLAY_UM_PER_S: f64 = 10_000.0;
 
 /// A point in the view: mm, y logged as −y (Rerun's 2D views point y down).
 fn p(v: Vec2) -> [f32; 2] {
@@ -183,15 +218,7 @@ impl RrdRecorder {
             rec.set_log_tick_enabled(false);
             // The name the viewer lists (no start time: no wall clock in the recording).
             rec.send_recording_name(id).map_err(|e| rr_err(&r.tmp, e))?;
-            blueprint()
-                .send(
-                    rec,
-                    BlueprintActivation {
-                        make_active: true,
-                        make_default: true,
-                    },
-                )
-                .map_err(|e| rr_err(&r.tmp, e))?;
+            send_blueprint(rec, blueprint(None)).map_err(|e| rr_err(&r.tmp, e))?;
         }
         r.log_static().map_err(|e| rr_err(&r.tmp, e))?;
         Ok(r)
@@ -416,7 +443,11 @@ impl Recorder for RrdRecorder {
         self.columns
             .send(&self.streams[0], (self.radius_m * 1e3) as f32, pull)
             .map_err(|e| rr_err(&self.tmp, e))?;
+        let replay = replay_range_um(outcome, self.columns.last_u_um());
         for rec in &self.streams {
+            if let Some(range) = replay {
+                send_blueprint(rec, blueprint(Some(range))).map_err(|e| rr_err(&self.tmp, e))?;
+            }
             rec.log_static(
                 "meta/status",
                 &TextDocument::new(format!(
