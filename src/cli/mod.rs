@@ -6,6 +6,7 @@ mod check;
 mod compare;
 mod engine;
 mod figures;
+mod pareto;
 mod pull;
 mod statics;
 mod sweep;
@@ -51,6 +52,10 @@ enum Command {
     /// Design sweeps: the static model (Q_grasp, r_min, r_max, F_h per direction, Q_hold) over
     /// the designs of a sweep file, one Parquet row per design; sharded and resumable.
     Sweep(sweep::SweepArgs),
+    /// The Pareto front of a sweep's Parquet parts: the designs no other design beats on
+    /// Q_grasp, Q_hold and any secondary objective; as front.parquet, a table and figures (the
+    /// front, metric maps over two inputs), with the paper's hand placed against it.
+    Pareto(pareto::ParetoArgs),
     /// The rig's own ability to grasp: it closes on objects of a range of radii (1 mm grid, in
     /// parallel) and reports which it holds in a stable grasp, pinches only or ejects, beside the
     /// static model's r_min and r_max.
@@ -74,6 +79,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Check(a) => check::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Sweep(a) => sweep::run(&a, progress),
+        Command::Pareto(a) => pareto::run(&a),
         Command::GraspRange(a) => engine::grasp_range(&a),
         Command::Friction(a) => engine::friction(&a),
         Command::Accelerate(a) => accelerate::run(&a, progress),

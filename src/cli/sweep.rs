@@ -33,6 +33,13 @@ pub struct SweepArgs {
     /// Print the scenario file of design ID (as `handrig static` reads it) and exit.
     #[arg(long, value_name = "ID")]
     show_design: Option<u64>,
+    /// Then compute the Pareto front of the part (as `handrig pareto`) into <out>/pareto; with
+    /// --json its summary is a second JSON line. Not with a shard of N > 1: run `handrig pareto`
+    /// on all the parts once every shard has finished.
+    #[arg(long)]
+    pareto: bool,
+    #[command(flatten)]
+    front: super::pareto::FrontOptions,
 }
 
 pub fn run(a: &SweepArgs, progress: SharedProgress) -> Result<ExitCode> {
@@ -52,12 +59,19 @@ pub fn run(a: &SweepArgs, progress: SharedProgress) -> Result<ExitCode> {
         Some(s) => Shard::parse(s, |v| std::env::var(v).ok())?,
         None => Shard::default(),
     };
+    anyhow::ensure!(
+        !a.pareto || shard.count == 1,
+        "--pareto with --shard {}/{}: a shard's front is not the sweep's; run `handrig pareto` on all {} parts once every shard has finished",
+        shard.index,
+        shard.count,
+        shard.count
+    );
     let out = a.out.clone().unwrap_or_else(|| {
         let stem = a.sweep.file_stem().unwrap_or_default();
         PathBuf::from("sweep-results").join(stem)
     });
     let req = RunRequest {
-        out_dir: out,
+        out_dir: out.clone(),
         shard,
         resume: a.resume,
         csv: a.csv,
@@ -91,6 +105,10 @@ pub fn run(a: &SweepArgs, progress: SharedProgress) -> Result<ExitCode> {
             summary.seconds,
             summary.designs_per_s
         );
+    }
+    if a.pareto {
+        let parts = [summary.parquet.clone()];
+        return super::pareto::front(&parts, &out.join("pareto"), a.csv, a.json, &a.front);
     }
     Ok(ExitCode::SUCCESS)
 }

@@ -16,8 +16,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 pub mod data;
+pub mod pareto;
 
 pub use data::{figure_data, FigureData, FigureRequest};
+pub use pareto::write_pareto_figures;
 
 /// Why a figure could not be written.
 #[derive(Debug, thiserror::Error)]

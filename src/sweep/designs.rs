@@ -194,6 +194,34 @@ impl Sweep {
         (inputs, edits)
     }
 
+    /// The base scenario's own value of each input, in [`Sweep::input_columns`] order: a key's
+    /// value in the base, a fraction's `keys[0] / total` (the base need not be one of the
+    /// designs; `None` where the base has no such value).
+    pub fn base_inputs(&self) -> Vec<Option<f64>> {
+        let mut out: Vec<Option<f64>> = self
+            .varies
+            .iter()
+            .map(|v| match &v.target {
+                Target::Scenario(k) => k.get(&self.base_doc),
+                Target::Fraction(i) => {
+                    let t = &self.totals[*i];
+                    t.base.first().map(|b| b / t.total)
+                }
+            })
+            .collect();
+        for t in &self.totals {
+            out.extend(t.derived().map(|k| k.get(&self.base_doc)));
+        }
+        out
+    }
+
+    /// The base scenario's value of a scenario key written as in a sweep file (e.g.
+    /// `hand.phalanx_lengths_mm[1]`); `None` for an unknown key.
+    pub fn base_value(&self, key: &str) -> Option<f64> {
+        let k = ScenarioKey::parse(key, self.base.hand.phalanges()).ok()?;
+        k.get(&self.base_doc)
+    }
+
     /// The values of design `id`'s inputs, in [`Sweep::input_columns`] order.
     pub fn inputs(&self, id: u64) -> Vec<f64> {
         self.design(id).0

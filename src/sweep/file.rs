@@ -122,6 +122,45 @@ impl Sweep {
             line: problem_at(text, raw.base.span(), "base", "").line,
             error,
         })?;
+        Sweep::with_base(text, file, raw, base, max_designs)
+    }
+
+    /// A sweep as stored in a part's metadata: its text, its file's name and the base
+    /// scenario's text (`handrig.base_toml`), so that no file needs to be read.
+    pub fn from_stored(
+        text: &str,
+        file: &str,
+        base_text: &str,
+        max_designs: u64,
+    ) -> Result<Sweep, SweepError> {
+        let invalid = |problems| SweepError::Invalid {
+            file: file.to_string(),
+            problems,
+        };
+        let raw: RawSweep =
+            toml::from_str(text).map_err(|e| invalid(vec![syntax_problem(text, &e)]))?;
+        let named = format!("{} (the base stored with {file})", raw.base.get_ref());
+        let base =
+            Scenario::from_str_named(base_text, &named).map_err(|error| SweepError::Base {
+                file: file.to_string(),
+                line: problem_at(text, raw.base.span(), "base", "").line,
+                error,
+            })?;
+        Sweep::with_base(text, file, raw, base, max_designs)
+    }
+
+    /// Validate a parsed sweep file over its base scenario.
+    fn with_base(
+        text: &str,
+        file: &str,
+        raw: RawSweep,
+        base: Scenario,
+        max_designs: u64,
+    ) -> Result<Sweep, SweepError> {
+        let invalid = |problems| SweepError::Invalid {
+            file: file.to_string(),
+            problems,
+        };
         let base_doc: toml_edit::DocumentMut = base
             .text
             .parse()

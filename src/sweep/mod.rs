@@ -41,18 +41,24 @@
 //! | [`evaluate`] | one design's numbers and status |
 //! | `output` | the Parquet and CSV parts, streamed |
 //! | [`run`] | shards, resume, progress |
+//! | [`table`] | the parts read back as one table; rows written out |
+//! | [`pareto`] | the Pareto front over Q_grasp, Q_hold and secondary objectives |
 
 mod designs;
 pub mod evaluate;
 pub mod file;
 pub mod keys;
 mod output;
+pub mod pareto;
 pub mod run;
+pub mod table;
 mod totals;
 
 pub use evaluate::{evaluate_scenario, DesignMetrics, DesignResult, Status};
 pub use file::{sha256_hex, DESIGN_LIMIT};
+pub use pareto::{pareto_front, Front, Objective, PaperHand, Sense};
 pub use run::{run_sweep, RunRequest, RunSummary, Shard};
+pub use table::{ParetoError, Selection, SweepTable};
 
 use crate::model::{Problem, Scenario, ScenarioError};
 use designs::Vary;

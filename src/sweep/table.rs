@@ -1,0 +1,520 @@
+//! A sweep's parts read back as one table (the union of `part-K-of-N.parquet` files), and a
+//! selection of its rows written out as Parquet and CSV (the Pareto front).
+
+use super::{Sweep, SweepError};
+use arrow::array::{
+    Array, ArrayRef, Float64Array, Float64Builder, StringArray, StringBuilder, UInt64Array,
+    UInt64Builder,
+};
+use arrow::datatypes::{DataType, Field, Schema};
+use arrow::record_batch::RecordBatch;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::arrow::ArrowWriter;
+use parquet::basic::Compression;
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+use std::collections::{BTreeMap, HashSet};
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// Why a sweep's parts cannot be read as one table, or a front cannot be computed or written.
+#[derive(Debug, thiserror::Error)]
+pub enum ParetoError {
+    /// No part was given.
+    #[error("no sweep part given: name part-K-of-N.parquet files or their folder")]
+    NoParts,
+    /// A part (or folder) could not be opened.
+    #[error("{path}: cannot open: {error}")]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// What the system said.
+        error: std::io::Error,
+    },
+    /// A folder holds no part.
+    #[error("{path}: no part-*.parquet file in this folder")]
+    EmptyFolder {
+        /// The folder.
+        path: PathBuf,
+    },
+    /// A file is not Parquet, or cannot be decoded.
+    #[error("{path}: not a readable Parquet file: {message}")]
+    NotParquet {
+        /// The file.
+        path: PathBuf,
+        /// What the reader said.
+        message: String,
+    },
+    /// A Parquet file lacks a column every sweep part has.
+    #[error("{path}: not a sweep part: it has no `{column}` column (columns: {columns})")]
+    NotASweepPart {
+        /// The file.
+        path: PathBuf,
+        /// The missing column.
+        column: String,
+        /// Its columns.
+        columns: String,
+    },
+    /// Two parts have different columns.
+    #[error("{path}: its columns differ from those of {first}: {columns} against {first_columns}")]
+    ColumnsDiffer {
+        /// The part.
+        path: PathBuf,
+        /// Its columns.
+        columns: String,
+        /// The first part.
+        first: PathBuf,
+        /// The first part's columns.
+        first_columns: String,
+    },
+    /// Two parts were written by different sweep files.
+    #[error("{path}: written by another sweep file (sha256 {sha256}) than {first} ({first_sha256}); a front is of one sweep")]
+    DifferentSweeps {
+        /// The part.
+        path: PathBuf,
+        /// Its sweep's sha256.
+        sha256: String,
+        /// The first part.
+        first: PathBuf,
+        /// The first part's sweep's sha256.
+        first_sha256: String,
+    },
+    /// A design is in two parts (e.g. the whole run and one of its shards).
+    #[error("{path}: design {design_id} is in an earlier part too; give each design once (the shards of one run, or the whole run)")]
+    DuplicateDesign {
+        /// The part.
+        path: PathBuf,
+        /// The design.
+        design_id: u64,
+    },
+    /// An objective or map axis names no column.
+    #[error("{what} `{column}`: no such column in {files}; the numeric columns are {available}")]
+    UnknownColumn {
+        /// Where it was named (`--objective`, `--map-x`).
+        what: String,
+        /// The name.
+        column: String,
+        /// The parts.
+        files: String,
+        /// The numeric columns.
+        available: String,
+    },
+    /// An objective could not be parsed.
+    #[error("--objective `{text}`: {why}")]
+    BadObjective {
+        /// The objective as given.
+        text: String,
+        /// The rule it breaks.
+        why: String,
+    },
+    /// The sweep stored in a part's metadata could not be read back.
+    #[error("{path}: the sweep stored in its metadata: {error}")]
+    StoredSweep {
+        /// The part.
+        path: PathBuf,
+        /// The sweep's own error.
+        error: Box<SweepError>,
+    },
+    /// The front could not be written.
+    #[error("{path}: cannot write: {message}")]
+    Output {
+        /// The file.
+        path: PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+}
+
+/// The union of a sweep's parts: every design's numbers (column-major) and status.
+#[derive(Clone, Debug)]
+pub struct SweepTable {
+    /// The parts read, in the order given.
+    pub files: Vec<PathBuf>,
+    /// The numeric (Float64) columns, in file order: the inputs, then the metrics.
+    pub columns: Vec<String>,
+    /// The input columns (those between `design_id` and `r_min_mm`).
+    pub inputs: Vec<String>,
+    /// `values[column][row]`; a null is NaN.
+    pub values: Vec<Vec<f64>>,
+    /// Each row's design id.
+    pub design_id: Vec<u64>,
+    /// Whether each row's status is `ok`.
+    pub ok: Vec<bool>,
+    /// Rows per status.
+    pub status_counts: BTreeMap<String, u64>,
+    /// The sweep that wrote the parts, read back from their metadata (`None` without it).
+    pub sweep: Option<Sweep>,
+}
+
+/// The parts named by `paths`: files as given, folders as their `part-*.parquet` files.
+pub fn part_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, ParetoError> {
+    if paths.is_empty() {
+        return Err(ParetoError::NoParts);
+    }
+    let mut out = Vec::new();
+    for p in paths {
+        if !p.is_dir() {
+            out.push(p.clone());
+            continue;
+        }
+        let io = |error| ParetoError::Io {
+            path: p.clone(),
+            error,
+        };
+        let mut parts: Vec<PathBuf> = std::fs::read_dir(p)
+            .map_err(io)?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|f| {
+                let name = f
+                    .file_name()
+                    .map_or(String::new(), |n| n.to_string_lossy().into());
+                name.starts_with("part-") && name.ends_with(".parquet")
+            })
+            .collect();
+        if parts.is_empty() {
+            return Err(ParetoError::EmptyFolder { path: p.clone() });
+        }
+        parts.sort();
+        out.extend(parts);
+    }
+    Ok(out)
+}
+
+impl SweepTable {
+    /// Read the parts (files, or folders of `part-*.parquet`) as one table.
+    pub fn read(paths: &[PathBuf]) -> Result<SweepTable, ParetoError> {
+        let files = part_files(paths)?;
+        let first = read_part(&files[0])?;
+        let first_sha = first.meta.get("handrig.sweep_sha256").cloned();
+        let mut table = first.empty_table();
+        table.sweep = stored_sweep(&files[0], &first.meta)?;
+        let mut seen = HashSet::new();
+        table.append(&files[0], first, &mut seen)?;
+        for f in &files[1..] {
+            let part = read_part(f)?;
+            if part.columns != table.columns_with_ids() {
+                return Err(ParetoError::ColumnsDiffer {
+                    path: f.clone(),
+                    columns: part.columns.join(", "),
+                    first: files[0].clone(),
+                    first_columns: table.columns_with_ids().join(", "),
+                });
+            }
+            let sha = part.meta.get("handrig.sweep_sha256").cloned();
+            if sha != first_sha {
+                let none = || "none".to_string();
+                return Err(ParetoError::DifferentSweeps {
+                    path: f.clone(),
+                    sha256: sha.unwrap_or_else(none),
+                    first: files[0].clone(),
+                    first_sha256: first_sha.unwrap_or_else(none),
+                });
+            }
+            table.append(f, part, &mut seen)?;
+        }
+        table.files = files;
+        Ok(table)
+    }
+
+    fn columns_with_ids(&self) -> Vec<String> {
+        let mut c = vec!["design_id".to_string()];
+        c.extend(self.columns.iter().cloned());
+        c.extend(["status", "error"].map(String::from));
+        c
+    }
+
+    fn append(
+        &mut self,
+        path: &Path,
+        part: Part,
+        seen: &mut HashSet<u64>,
+    ) -> Result<(), ParetoError> {
+        for &id in &part.design_id {
+            if !seen.insert(id) {
+                return Err(ParetoError::DuplicateDesign {
+                    path: path.to_path_buf(),
+                    design_id: id,
+                });
+            }
+        }
+        self.design_id.extend(part.design_id);
+        for (col, v) in self.values.iter_mut().zip(part.values) {
+            col.extend(v);
+        }
+        for s in part.status {
+            self.ok.push(s == "ok");
+            *self.status_counts.entry(s).or_default() += 1;
+        }
+        Ok(())
+    }
+
+    /// The rows.
+    pub fn len(&self) -> usize {
+        self.design_id.len()
+    }
+
+    /// Whether it has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.design_id.is_empty()
+    }
+
+    /// The index of a numeric column.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// The index of a numeric column, or an error naming `what` (e.g. `--map-x`), the parts and
+    /// the columns there are.
+    pub fn require(&self, what: &str, name: &str) -> Result<usize, ParetoError> {
+        self.column(name).ok_or_else(|| ParetoError::UnknownColumn {
+            what: what.to_string(),
+            column: name.to_string(),
+            files: self.files_list(),
+            available: self.columns.join(", "),
+        })
+    }
+
+    /// The parts, for messages.
+    pub fn files_list(&self) -> String {
+        let f: Vec<String> = self.files.iter().map(|f| f.display().to_string()).collect();
+        f.join(", ")
+    }
+}
+
+/// One part as read.
+struct Part {
+    columns: Vec<String>,
+    meta: BTreeMap<String, String>,
+    design_id: Vec<u64>,
+    values: Vec<Vec<f64>>,
+    status: Vec<String>,
+}
+
+impl Part {
+    /// A table with this part's columns and no rows.
+    fn empty_table(&self) -> SweepTable {
+        let numeric: Vec<String> = self.columns[1..self.columns.len() - 2].to_vec();
+        let inputs = numeric
+            .iter()
+            .take_while(|c| c.as_str() != "r_min_mm")
+            .cloned()
+            .collect();
+        SweepTable {
+            files: Vec::new(),
+            values: vec![Vec::new(); numeric.len()],
+            columns: numeric,
+            inputs,
+            design_id: Vec::new(),
+            ok: Vec::new(),
+            status_counts: BTreeMap::new(),
+            sweep: None,
+        }
+    }
+}
+
+/// The columns every sweep part has, in place: `design_id` first, `status`, `error` last.
+fn check_layout(path: &Path, columns: &[String], types: &[DataType]) -> Result<(), ParetoError> {
+    let missing = |column: &str| ParetoError::NotASweepPart {
+        path: path.to_path_buf(),
+        column: column.to_string(),
+        columns: columns.join(", "),
+    };
+    let n = columns.len();
+    if n < 3 || columns[0] != "design_id" || types[0] != DataType::UInt64 {
+        return Err(missing("design_id"));
+    }
+    if columns[n - 2] != "status" || columns[n - 1] != "error" {
+        return Err(missing("status"));
+    }
+    for c in ["q_grasp", "q_hold"] {
+        if !columns.iter().any(|x| x == c) {
+            return Err(missing(c));
+        }
+    }
+    match types[1..n - 2].iter().position(|t| *t != DataType::Float64) {
+        Some(i) => Err(missing(&format!("{} (as Float64)", columns[i + 1]))),
+        None => Ok(()),
+    }
+}
+
+fn read_part(path: &Path) -> Result<Part, ParetoError> {
+    let file = File::open(path).map_err(|error| ParetoError::Io {
+        path: path.to_path_buf(),
+        error,
+    })?;
+    let bad = |e: &dyn std::fmt::Display| ParetoError::NotParquet {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    };
+    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| bad(&e))?;
+    let meta: BTreeMap<String, String> = builder
+        .metadata()
+        .file_metadata()
+        .key_value_metadata()
+        .map(|kv| {
+            kv.iter()
+                .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let fields = builder.schema().fields().clone();
+    let columns: Vec<String> = fields.iter().map(|f| f.name().clone()).collect();
+    let types: Vec<DataType> = fields.iter().map(|f| f.data_type().clone()).collect();
+    check_layout(path, &columns, &types)?;
+    let n = columns.len();
+    let mut part = Part {
+        columns,
+        meta,
+        design_id: Vec::new(),
+        values: vec![Vec::new(); n - 3],
+        status: Vec::new(),
+    };
+    for batch in builder.build().map_err(|e| bad(&e))? {
+        let batch = batch.map_err(|e| bad(&e))?;
+        append_batch(&mut part, &batch).ok_or_else(|| bad(&"a column of an unexpected type"))?;
+    }
+    Ok(part)
+}
+
+fn append_batch(part: &mut Part, batch: &RecordBatch) -> Option<()> {
+    let n = batch.num_columns();
+    let ids = batch.column(0).as_any().downcast_ref::<UInt64Array>()?;
+    part.design_id.extend(ids.values().iter().copied());
+    for (c, out) in part.values.iter_mut().enumerate() {
+        let a = batch
+            .column(c + 1)
+            .as_any()
+            .downcast_ref::<Float64Array>()?;
+        out.extend((0..a.len()).map(|i| if a.is_null(i) { f64::NAN } else { a.value(i) }));
+    }
+    let status = batch.column(n - 2).as_any().downcast_ref::<StringArray>()?;
+    part.status
+        .extend((0..status.len()).map(|i| status.value(i).to_string()));
+    Some(())
+}
+
+/// The sweep in a part's metadata (`handrig.sweep_toml`, `handrig.base_toml`), if it has one.
+fn stored_sweep(
+    path: &Path,
+    meta: &BTreeMap<String, String>,
+) -> Result<Option<Sweep>, ParetoError> {
+    let (Some(text), Some(base)) = (
+        meta.get("handrig.sweep_toml"),
+        meta.get("handrig.base_toml"),
+    ) else {
+        return Ok(None);
+    };
+    let file = meta
+        .get("handrig.sweep_file")
+        .cloned()
+        .unwrap_or_else(|| path.display().to_string());
+    Sweep::from_stored(text, &file, base, u64::MAX)
+        .map(Some)
+        .map_err(|e| ParetoError::StoredSweep {
+            path: path.to_path_buf(),
+            error: Box::new(e),
+        })
+}
+
+/// Rows of a table to write: the table's columns, then extra named columns.
+pub struct Selection<'a> {
+    /// The table.
+    pub table: &'a SweepTable,
+    /// The rows, in the order to write.
+    pub rows: &'a [usize],
+    /// Extra columns: (name, one value per selected row).
+    pub extra: Vec<(String, Vec<f64>)>,
+    /// Key-value metadata.
+    pub metadata: Vec<(String, String)>,
+}
+
+impl Selection<'_> {
+    fn names(&self) -> Vec<String> {
+        let mut c = vec!["design_id".to_string()];
+        c.extend(self.table.columns.iter().cloned());
+        c.extend(self.extra.iter().map(|(n, _)| n.clone()));
+        c
+    }
+
+    /// The numbers of selected row `k`: the table's columns, then the extra ones.
+    fn numbers(&self, k: usize) -> impl Iterator<Item = f64> + '_ {
+        let r = self.rows[k];
+        let t = self.table.values.iter().map(move |c| c[r]);
+        t.chain(self.extra.iter().map(move |(_, v)| v[k]))
+    }
+
+    fn batch(&self) -> Result<RecordBatch, arrow::error::ArrowError> {
+        let names = self.names();
+        let mut fields = vec![Field::new("design_id", DataType::UInt64, false)];
+        fields.extend(
+            names[1..]
+                .iter()
+                .map(|n| Field::new(n, DataType::Float64, true)),
+        );
+        fields.push(Field::new("status", DataType::Utf8, false));
+        let mut ids = UInt64Builder::new();
+        let mut numbers: Vec<Float64Builder> =
+            (1..names.len()).map(|_| Float64Builder::new()).collect();
+        let mut status = StringBuilder::new();
+        for (k, &r) in self.rows.iter().enumerate() {
+            ids.append_value(self.table.design_id[r]);
+            for (b, x) in numbers.iter_mut().zip(self.numbers(k)) {
+                b.append_option(x.is_finite().then_some(x));
+            }
+            status.append_value(if self.table.ok[r] { "ok" } else { "not_ok" });
+        }
+        let mut cols: Vec<ArrayRef> = vec![Arc::new(ids.finish())];
+        cols.extend(numbers.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
+        cols.push(Arc::new(status.finish()));
+        RecordBatch::try_new(Arc::new(Schema::new(fields)), cols)
+    }
+
+    /// Write the rows as Parquet at `path` (Snappy, the metadata as key-value pairs).
+    pub fn write_parquet(&self, path: &Path) -> Result<(), ParetoError> {
+        let err = |e: &dyn std::fmt::Display| ParetoError::Output {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
+        let batch = self.batch().map_err(|e| err(&e))?;
+        let kv = self
+            .metadata
+            .iter()
+            .map(|(k, v)| KeyValue::new(k.clone(), v.clone()))
+            .collect();
+        let props = WriterProperties::builder()
+            .set_compression(Compression::SNAPPY)
+            .set_key_value_metadata(Some(kv))
+            .build();
+        let file = File::create(path).map_err(|e| err(&e))?;
+        let mut w = ArrowWriter::try_new(file, batch.schema(), Some(props)).map_err(|e| err(&e))?;
+        w.write(&batch).map_err(|e| err(&e))?;
+        w.close().map_err(|e| err(&e))?;
+        Ok(())
+    }
+
+    /// Write the rows as CSV at `path` (the same columns; empty fields for nulls).
+    pub fn write_csv(&self, path: &Path) -> Result<(), ParetoError> {
+        let err = |e: &dyn std::fmt::Display| ParetoError::Output {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        };
+        let mut w = csv::Writer::from_path(path).map_err(|e| err(&e))?;
+        let mut head = self.names();
+        head.push("status".into());
+        w.write_record(&head).map_err(|e| err(&e))?;
+        for (k, &r) in self.rows.iter().enumerate() {
+            let mut rec = vec![self.table.design_id[r].to_string()];
+            rec.extend(self.numbers(k).map(|x| {
+                if x.is_finite() {
+                    format!("{x:?}")
+                } else {
+                    String::new()
+                }
+            }));
+            rec.push(if self.table.ok[r] { "ok" } else { "not_ok" }.into());
+            w.write_record(&rec).map_err(|e| err(&e))?;
+        }
+        w.flush().map_err(|e| err(&e))
+    }
+}
