@@ -111,7 +111,8 @@ fn draw_paper<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The best (largest) finite metric per distinct (x, y), with the number of designs there.
+/// The best (largest) metric of the ok designs per distinct (x, y) (NaN where none is ok), with
+/// the number of designs there.
 fn cells(
     s: &Sources,
     x: &str,
@@ -228,7 +229,7 @@ fn draw_map<DB: DrawingBackend>(
     chart
         .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
         .map_err(e2s)?
-        .label("grey: no grasp or no value")
+        .label("grey: no grasp of the object")
         .legend(|(x, y)| Rectangle::new([(x, y - 6), (x + 14, y + 6)], NO_VALUE.filled()));
     mark_front_and_paper(&mut chart, s, x, y)?;
     super::finish(&main, &mut chart, SeriesLabelPosition::UpperRight)?;

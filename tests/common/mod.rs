@@ -156,3 +156,75 @@ pub fn crate_file(rel: &str) -> String {
         .display()
         .to_string()
 }
+
+/// One synthetic design of [`write_part`]: its id, input values, Q_grasp, Q_hold and status.
+pub type SyntheticRow = (u64, Vec<f64>, f64, f64, &'static str);
+
+/// Write a Parquet file laid out as a sweep's part (design_id, the inputs, r_min_mm, r_max_mm,
+/// q_grasp, f_h_refined_n_w90, q_hold, status, error) without a sweep's metadata; a row that is
+/// not `ok` gets null metrics except Q_grasp = 0, as the sweep writes them.
+pub fn write_part(path: &Path, inputs: &[&str], rows: &[SyntheticRow]) {
+    use arrow::array::{ArrayRef, Float64Array, StringArray, UInt64Array};
+    use arrow::datatypes::{DataType, Field, Schema};
+    use std::sync::Arc;
+    let mut fields = vec![Field::new("design_id", DataType::UInt64, false)];
+    let metrics = [
+        "r_min_mm",
+        "r_max_mm",
+        "q_grasp",
+        "f_h_refined_n_w90",
+        "q_hold",
+    ];
+    for c in inputs.iter().chain(&metrics) {
+        fields.push(Field::new(*c, DataType::Float64, true));
+    }
+    fields.push(Field::new("status", DataType::Utf8, false));
+    fields.push(Field::new("error", DataType::Utf8, true));
+    let ok = |r: &SyntheticRow| r.4 == "ok";
+    let mut cols: Vec<ArrayRef> = vec![Arc::new(UInt64Array::from_iter_values(
+        rows.iter().map(|r| r.0),
+    ))];
+    for i in 0..inputs.len() {
+        cols.push(Arc::new(Float64Array::from_iter_values(
+            rows.iter().map(|r| r.1[i]),
+        )));
+    }
+    let metric = |f: &dyn Fn(&SyntheticRow) -> f64| -> ArrayRef {
+        Arc::new(Float64Array::from_iter(
+            rows.iter().map(|r| ok(r).then(|| f(r))),
+        ))
+    };
+    cols.push(metric(&|_| 40.0));
+    cols.push(metric(&|_| 90.0));
+    cols.push(Arc::new(Float64Array::from_iter_values(
+        rows.iter().map(|r| if ok(r) { r.2 } else { 0.0 }),
+    )));
+    cols.push(metric(&|r| r.3 * 22.0 / 160.0));
+    cols.push(metric(&|r| r.3));
+    cols.push(Arc::new(StringArray::from_iter_values(
+        rows.iter().map(|r| r.4),
+    )));
+    cols.push(Arc::new(StringArray::from_iter(
+        rows.iter().map(|r| (!ok(r)).then_some("no grasp")),
+    )));
+    let batch = arrow::record_batch::RecordBatch::try_new(Arc::new(Schema::new(fields)), cols)
+        .expect("the columns match");
+    let file = std::fs::File::create(path).expect("the part");
+    let mut w = parquet::arrow::ArrowWriter::try_new(file, batch.schema(), None).expect("a writer");
+    w.write(&batch).expect("written");
+    w.close().expect("closed");
+}
+
+/// A deterministic stream of numbers in [0, 1) (a 64-bit LCG), for synthetic designs.
+pub struct Lcg(pub u64);
+
+impl Lcg {
+    /// The next number in [0, 1).
+    pub fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
