@@ -89,7 +89,7 @@ fn draw_front<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Sources) ->
     if let Some(p) = paper {
         draw_paper(&mut chart, p, s)?;
     }
-    super::finish(root, &mut chart, SeriesLabelPosition::LowerLeft)
+    super::finish(root, &mut chart, SeriesLabelPosition::LowerRight)
 }
 
 /// The paper's hand: a blue cross labelled with its name.
@@ -138,7 +138,7 @@ fn cells(
             best.entry((xs[r].to_bits(), ys[r].to_bits()))
                 .or_insert((xs[r], ys[r], f64::NAN, 0));
         e.3 += 1;
-        if m.is_finite() && !(e.2 >= m) {
+        if m.is_finite() && (e.2.is_nan() || m > e.2) {
             e.2 = m;
         }
     }

@@ -125,10 +125,7 @@ fn terms_of(part: &str, table: &SweepTable) -> Result<(Vec<Term>, String), Paret
     if table.column(part).is_some() {
         return Ok((vec![Term::Column(part.into())], part.into()));
     }
-    let unknown = || {
-        let err = table.require("--objective", part);
-        err.err().expect("the column is absent")
-    };
+    let unknown = || table.unknown("--objective", part);
     let Some(sweep) = &table.sweep else {
         return Err(unknown());
     };

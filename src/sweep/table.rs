@@ -267,12 +267,17 @@ impl SweepTable {
     /// The index of a numeric column, or an error naming `what` (e.g. `--map-x`), the parts and
     /// the columns there are.
     pub fn require(&self, what: &str, name: &str) -> Result<usize, ParetoError> {
-        self.column(name).ok_or_else(|| ParetoError::UnknownColumn {
+        self.column(name).ok_or_else(|| self.unknown(what, name))
+    }
+
+    /// The error for a column `name` that the table does not have, named by `what`.
+    pub fn unknown(&self, what: &str, name: &str) -> ParetoError {
+        ParetoError::UnknownColumn {
             what: what.to_string(),
             column: name.to_string(),
             files: self.files_list(),
             available: self.columns.join(", "),
-        })
+        }
     }
 
     /// The parts, for messages.
