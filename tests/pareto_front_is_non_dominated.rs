@@ -172,6 +172,25 @@ fn the_shipped_sweep_places_the_paper_hand_against_its_front() {
     assert!((p["q_grasp"].as_f64().unwrap() - paper[0]).abs() < 1e-12);
     assert!((p["q_hold"].as_f64().unwrap() - paper[1]).abs() < 1e-12);
     assert_eq!(summary["excluded_not_ok"], rows.len() - ok.len());
+    // The front of two shards' parts, read from their folder, is the same.
+    let shards = dir.join("shards");
+    for k in ["1/2", "2/2"] {
+        let sweep = crate_file("sweeps/two_phalanx_ratio_split.toml");
+        let args = [
+            "sweep",
+            &sweep,
+            "--out",
+            shards.to_str().unwrap(),
+            "--quiet",
+            "--shard",
+            k,
+        ];
+        let (code, _, err) = handrig(&args);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) = handrig(&["pareto", shards.to_str().unwrap(), "--no-figures"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(front_ids(&shards.join("pareto/front.parquet")), want);
     for f in ["front", "map-q_grasp", "map-q_hold"] {
         let png = image::open(out.join(format!("pareto/{f}.png"))).expect("a PNG");
         assert_eq!((png.width(), png.height()), (1000, 700));

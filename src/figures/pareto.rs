@@ -55,9 +55,10 @@ fn draw_front<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Sources) ->
         .and_then(|p| Some((p.q_grasp, p.q_hold?)));
     let all = front.iter().chain(&rest).chain(paper.iter()).copied();
     let (x0, x1, y0, y1) = super::bounds(all);
+    let title = format!("{}: the Pareto front", s.title);
     let mut chart = axes(
         root,
-        s.title,
+        &title,
         (x0, x1),
         (y0, y1),
         "Q_grasp (–)",

@@ -326,10 +326,12 @@ fn check_layout(path: &Path, columns: &[String], types: &[DataType]) -> Result<(
         columns: columns.join(", "),
     };
     let n = columns.len();
-    if n < 3 || columns[0] != "design_id" || types[0] != DataType::UInt64 {
+    if n < 3 || columns[0] != "design_id" || !types[0].is_integer() {
         return Err(missing("design_id"));
     }
-    if columns[n - 2] != "status" || columns[n - 1] != "error" {
+    let text =
+        |t: &DataType| matches!(t, DataType::Utf8 | DataType::LargeUtf8 | DataType::Utf8View);
+    if columns[n - 2] != "status" || columns[n - 1] != "error" || !text(&types[n - 2]) {
         return Err(missing("status"));
     }
     for c in ["q_grasp", "q_hold"] {
@@ -337,8 +339,8 @@ fn check_layout(path: &Path, columns: &[String], types: &[DataType]) -> Result<(
             return Err(missing(c));
         }
     }
-    match types[1..n - 2].iter().position(|t| *t != DataType::Float64) {
-        Some(i) => Err(missing(&format!("{} (as Float64)", columns[i + 1]))),
+    match types[1..n - 2].iter().position(|t| !t.is_numeric()) {
+        Some(i) => Err(missing(&format!("{} (as a number)", columns[i + 1]))),
         None => Ok(()),
     }
 }
@@ -382,18 +384,26 @@ fn read_part(path: &Path) -> Result<Part, ParetoError> {
     Ok(part)
 }
 
+/// A column cast to `to` (the parts of other writers: Int64 ids, LargeUtf8 or Utf8View strings).
+fn cast_to(batch: &RecordBatch, i: usize, to: &DataType) -> Option<ArrayRef> {
+    arrow::compute::cast(batch.column(i), to).ok()
+}
+
 fn append_batch(part: &mut Part, batch: &RecordBatch) -> Option<()> {
     let n = batch.num_columns();
-    let ids = batch.column(0).as_any().downcast_ref::<UInt64Array>()?;
+    let ids = cast_to(batch, 0, &DataType::UInt64)?;
+    let ids = ids.as_any().downcast_ref::<UInt64Array>()?;
+    if ids.null_count() > 0 {
+        return None;
+    }
     part.design_id.extend(ids.values().iter().copied());
     for (c, out) in part.values.iter_mut().enumerate() {
-        let a = batch
-            .column(c + 1)
-            .as_any()
-            .downcast_ref::<Float64Array>()?;
+        let a = cast_to(batch, c + 1, &DataType::Float64)?;
+        let a = a.as_any().downcast_ref::<Float64Array>()?;
         out.extend((0..a.len()).map(|i| if a.is_null(i) { f64::NAN } else { a.value(i) }));
     }
-    let status = batch.column(n - 2).as_any().downcast_ref::<StringArray>()?;
+    let status = cast_to(batch, n - 2, &DataType::Utf8)?;
+    let status = status.as_any().downcast_ref::<StringArray>()?;
     part.status
         .extend((0..status.len()).map(|i| status.value(i).to_string()));
     Some(())
