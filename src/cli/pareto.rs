@@ -85,6 +85,9 @@ pub fn front(
     o: &FrontOptions,
 ) -> Result<ExitCode> {
     let table = SweepTable::read(parts)?;
+    if let Some(e) = &table.sweep_error {
+        eprintln!("note: the paper's hand is not placed: {e}");
+    }
     let secondary = (o.objective.iter())
         .map(|s| Objective::parse(s, &table))
         .collect::<Result<Vec<_>, _>>()?;

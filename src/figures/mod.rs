@@ -4,7 +4,7 @@
 //! trajectories), Fig. 8 (per-phalanx contact forces and their resultant), Fig. 9 (contact-type
 //! transition lines with the trajectories), and F_h against W with the weakest direction.
 //! The font (DejaVu Sans, Bitstream Vera licence, `DejaVuSans-LICENSE.txt`) is built in so that
-//! PNG text renders on a bare machine.
+//! PNG text renders on a bare machine. [`pareto`]: a sweep's Pareto front and its metric maps.
 
 use crate::curve::{Comparison, Curve, Feature};
 use crate::statics::field::{Grid, WorkField, NO_CONTACTS};

@@ -266,10 +266,11 @@ pub fn pareto_front(table: &SweepTable, secondary: Vec<Objective>) -> Front {
         }
     }
     let front = non_dominated(&points);
-    let paper = table
-        .sweep
-        .as_ref()
-        .map(|s| paper_hand(s, table, &objectives, &points, &front, &candidates));
+    // The static model on the base scenario; a panic there (a bug) leaves the hand unplaced.
+    let paper = table.sweep.as_ref().and_then(|s| {
+        let place = || paper_hand(s, table, &objectives, &points, &front, &candidates);
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(place)).ok()
+    });
     Front {
         rows: front.iter().map(|&k| candidates[k]).collect(),
         values: front.iter().map(|&k| natural[k].clone()).collect(),

@@ -145,6 +145,9 @@ pub struct SweepTable {
     pub status_counts: BTreeMap<String, u64>,
     /// The sweep that wrote the parts, read back from their metadata (`None` without it).
     pub sweep: Option<Sweep>,
+    /// Why the stored sweep could not be read back (e.g. a part of another handrig version):
+    /// the front is computed all the same, without the paper's hand.
+    pub sweep_error: Option<String>,
 }
 
 /// The parts named by `paths`: files as given, folders as their `part-*.parquet` files.
@@ -188,7 +191,10 @@ impl SweepTable {
         let first = read_part(&files[0])?;
         let first_sha = first.meta.get("handrig.sweep_sha256").cloned();
         let mut table = first.empty_table();
-        table.sweep = stored_sweep(&files[0], &first.meta)?;
+        match stored_sweep(&files[0], &first.meta) {
+            Ok(s) => table.sweep = s,
+            Err(e) => table.sweep_error = Some(e.to_string()),
+        }
         let mut seen = HashSet::new();
         table.append(&files[0], first, &mut seen)?;
         for f in &files[1..] {
@@ -314,6 +320,7 @@ impl Part {
             ok: Vec::new(),
             status_counts: BTreeMap::new(),
             sweep: None,
+            sweep_error: None,
         }
     }
 }
