@@ -216,3 +216,21 @@ fn the_shipped_ratio_split_sweep_holds_the_paper_hand_as_design_39() {
     let f_h: Vec<f64> = hold.curves.iter().map(|c| c.f_h_refined_n).collect();
     assert_eq!(m.f_h_refined_n, f_h);
 }
+
+#[test]
+fn the_shipped_three_phalanx_sweep_holds_the_eq20_ratios_as_design_53() {
+    use handrig::sweep::{Sweep, DESIGN_LIMIT};
+    let file = crate_file("sweeps/three_phalanx_ratios.toml");
+    let sweep = Sweep::from_file(Path::new(&file), DESIGN_LIMIT).expect("a valid sweep");
+    assert_eq!(sweep.design_count(), 100);
+    // Eq. 20 with three equal phalanges: R_2 = 2/3, R_3 = 1/3 of r_1 = 10 mm, as the base has them.
+    let base = sweep.base_inputs();
+    assert_eq!(base, [Some(20.0 / 3.0), Some(10.0 / 3.0)]);
+    let design = sweep.inputs(53);
+    for (d, b) in design.iter().zip(&base) {
+        assert!(
+            (d - b.unwrap()).abs() < 1e-12,
+            "{design:?} against {base:?}"
+        );
+    }
+}
