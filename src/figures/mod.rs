@@ -4,7 +4,7 @@
 //! trajectories), Fig. 8 (per-phalanx contact forces and their resultant), Fig. 9 (contact-type
 //! transition lines with the trajectories), and F_h against W with the weakest direction.
 //! The font (DejaVu Sans, Bitstream Vera licence, `DejaVuSans-LICENSE.txt`) is built in so that
-//! PNG text renders on a bare machine.
+//! PNG text renders on a bare machine. [`pareto`]: a sweep's Pareto front and its metric maps.
 
 use crate::curve::{Comparison, Curve, Feature};
 use crate::statics::field::{Grid, WorkField, NO_CONTACTS};
@@ -16,8 +16,10 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 pub mod data;
+pub mod pareto;
 
 pub use data::{figure_data, FigureData, FigureRequest};
+pub use pareto::write_pareto_figures;
 
 /// Why a figure could not be written.
 #[derive(Debug, thiserror::Error)]
