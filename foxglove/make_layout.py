@@ -13,8 +13,12 @@ Usage: python make_layout.py > handrig-layout.json
 
 import foxglove.layouts as fl
 
-# The rig's phalanx colours (src/record/mod.rs, phalanx_rgb), for the contact-force series.
-COLOURS = {"L1": "#1f77b4", "L2": "#2ca02c", "R1": "#d62728", "R2": "#ff7f0e"}
+# The rig's phalanx colours (src/record/mod.rs, phalanx_rgb), for the contact-force series: up to
+# three phalanges per finger (both paper hands); a two-phalanx recording leaves L3 and R3 empty.
+COLOURS = {
+    "L1": "#1f77b4", "L2": "#2ca02c", "L3": "#17becf",
+    "R1": "#d62728", "R2": "#ff7f0e", "R3": "#e377c2",
+}
 
 
 def rig():
@@ -63,9 +67,12 @@ def force_plot():
 
 def contacts_plot():
     series = []
-    for k, name in enumerate(["L1", "L2", "R1", "R2"]):
+    for name in COLOURS:
+        # By finger and phalanx number, not by index: the index depends on the hand's phalanges.
+        finger, j = name[0], int(name[1:])
         series.append(fl.PlotSeries(
-            value=f"/rig/contacts.phalanges[{k}].force_n", x_value_path="/rig/contacts.u_mm",
+            value=f'/rig/contacts.phalanges[:]{{finger=="{finger}"}}{{phalanx=={j}}}.force_n',
+            x_value_path="/rig/contacts.u_mm",
             label=f"{name} contact force (N)", enabled=True, color=COLOURS[name],
             line_style="solid" if name.startswith("L") else "dashed"))
     return fl.PlotPanel(
