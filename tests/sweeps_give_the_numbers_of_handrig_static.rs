@@ -234,3 +234,43 @@ fn the_shipped_three_phalanx_sweep_holds_the_eq20_ratios_as_design_53() {
         );
     }
 }
+
+#[test]
+fn with_weakest_each_row_has_the_weakest_direction_of_handrig_static() {
+    let dir = fresh_dir("sweep-weakest");
+    let sweep = write_sweep(
+        &dir,
+        "weakest = true\n[[vary]]\nkey = \"hand.pulley_radii_mm[1]\"\nvalues = [4.0, 5.0]\n",
+    );
+    let out = dir.join("out");
+    let (ok, _, err) = handrig_ok(&["sweep", &sweep, "--out", out.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let (cols, rows, _) = read_parquet(&out.join("part-1-of-1.parquet"));
+    let at = |name: &str| cols.iter().position(|c| c == name).unwrap();
+    let (w, f, q) = (
+        at("w_weakest_deg"),
+        at("f_h_weakest_n"),
+        at("q_hold_weakest"),
+    );
+    assert_eq!(at("q_hold") + 1, w);
+    for (id, row) in rows.iter().enumerate() {
+        let (ok, scenario, err) = handrig_ok(&["sweep", &sweep, "--show-design", &id.to_string()]);
+        assert!(ok, "{err}");
+        let file = dir.join(format!("design-{id}.toml"));
+        std::fs::write(&file, scenario).unwrap();
+        let (ok, json, err) = handrig_ok(&["static", file.to_str().unwrap(), "--json"]);
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let weakest = &v["hold"]["weakest"];
+        for (col, key) in [(w, "angle_deg"), (f, "f_h_refined_n"), (q, "q_hold")] {
+            assert_eq!(
+                row[col].f64().map(f64::to_bits),
+                weakest[key].as_f64().map(f64::to_bits),
+                "design {id}, {key}: {row:?} vs {weakest}"
+            );
+        }
+        // The weakest direction is no stronger than any of the sweep's three.
+        let q_hold = row[at("q_hold")].f64().unwrap();
+        assert!(row[q].f64().unwrap() <= q_hold + 1e-12);
+    }
+}

@@ -5,8 +5,9 @@
 use super::Sweep;
 use crate::math::tidy;
 use crate::model::Scenario;
-use crate::statics::analysis::{grasp_and_hold, GraspAndHold};
-use crate::statics::NoGrasp;
+use crate::progress::Silent;
+use crate::statics::analysis::{grasp_and_hold, GraspAndHold, WEAKEST_ANGLE_TOL_RAD};
+use crate::statics::{weakest_direction, weakest_grid_rad, HoldOptions, NoGrasp};
 
 /// What became of a design.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -67,14 +68,51 @@ pub struct DesignMetrics {
     pub q_hold: Option<f64>,
     /// Why the object has no grasp, if it has none.
     pub no_grasp: Option<NoGrasp>,
+    /// The weakest direction, when asked for and the object is grasped.
+    pub weakest: Option<Weakest>,
 }
 
-/// Q_grasp, r_min, r_max, the refined F_h in `directions_deg` and Q_hold of a scenario: the
-/// same calls, and so the same numbers, as `handrig static` (without the weakest direction).
-pub fn evaluate_scenario(scenario: &Scenario, directions_deg: &[f64]) -> DesignMetrics {
+/// The weakest pull direction of a design, as `handrig static` finds it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Weakest {
+    /// W (degrees), refined.
+    pub angle_deg: f64,
+    /// The refined F_h there (N).
+    pub f_h_refined_n: f64,
+    /// F_h / (T_a / L): Q_hold over every direction of the search.
+    pub q_hold: f64,
+}
+
+/// Q_grasp, r_min, r_max, the refined F_h in `directions_deg` and Q_hold of a scenario, and
+/// with `weakest` the weakest direction (it costs a curve per degree): the same calls, and so the
+/// same numbers, as `handrig static`.
+pub fn evaluate_scenario(
+    scenario: &Scenario,
+    directions_deg: &[f64],
+    weakest: bool,
+) -> DesignMetrics {
     let GraspAndHold {
-        grasp, radii, hold, ..
+        model,
+        grasp,
+        radii,
+        hold,
     } = grasp_and_hold(scenario, directions_deg);
+    let weakest = match &grasp {
+        Ok(g) if weakest => weakest_direction(
+            &model,
+            g,
+            &weakest_grid_rad(&scenario.analysis),
+            WEAKEST_ANGLE_TOL_RAD,
+            &HoldOptions::for_scenario(scenario),
+            &Silent,
+        )
+        .map(|w| Weakest {
+            angle_deg: tidy(w.angle_rad.to_degrees()),
+            f_h_refined_n: w.f_h_refined_n,
+            q_hold: w.q_hold,
+        }),
+        _ => None,
+    };
     // In mm as `handrig static --json` writes them: binary noise rounded away.
     let mm = |m: f64| tidy(m * 1e3);
     DesignMetrics {
@@ -86,6 +124,7 @@ pub fn evaluate_scenario(scenario: &Scenario, directions_deg: &[f64]) -> DesignM
         }),
         q_hold: hold.map(|h| h.q_hold_refined),
         no_grasp: grasp.err(),
+        weakest,
     }
 }
 
@@ -110,7 +149,11 @@ impl Sweep {
         let inputs = self.inputs(id);
         let run = std::panic::catch_unwind(|| {
             let scenario = self.scenario(id)?;
-            Ok::<_, crate::model::ScenarioError>(evaluate_scenario(&scenario, &self.directions_deg))
+            Ok::<_, crate::model::ScenarioError>(evaluate_scenario(
+                &scenario,
+                &self.directions_deg,
+                self.weakest,
+            ))
         });
         let (metrics, status, error) = match run {
             Ok(Ok(m)) => match m.no_grasp {

@@ -22,6 +22,8 @@ type Numbers = Spanned<Vec<Spanned<f64>>>;
 struct RawSweep {
     base: Spanned<String>,
     directions_deg: Option<Numbers>,
+    #[serde(default)]
+    weakest: bool,
     sampling: Option<Spanned<RawSampling>>,
     #[serde(default)]
     vary: Vec<Spanned<RawVary>>,
@@ -192,6 +194,7 @@ impl Sweep {
             base,
             base_doc,
             directions_deg,
+            weakest: raw.weakest,
             varies,
             totals,
             samples,

@@ -54,7 +54,7 @@ pub mod run;
 pub mod table;
 mod totals;
 
-pub use evaluate::{evaluate_scenario, DesignMetrics, DesignResult, Status};
+pub use evaluate::{evaluate_scenario, DesignMetrics, DesignResult, Status, Weakest};
 pub use file::{sha256_hex, DESIGN_LIMIT};
 pub use pareto::{pareto_front, Front, Objective, PaperHand, Sense};
 pub use run::{run_sweep, RunRequest, RunSummary, Shard};
@@ -78,6 +78,8 @@ pub struct Sweep {
     base_doc: toml_edit::DocumentMut,
     /// The pull directions of the F_h columns (degrees).
     pub directions_deg: Vec<f64>,
+    /// Also search each design's weakest direction (`weakest = true`; a curve per degree).
+    pub weakest: bool,
     varies: Vec<Vary>,
     totals: Vec<FixedTotal>,
     /// The Latin hypercube's samples (1 without sampled keys).

@@ -28,8 +28,42 @@ pub(super) fn columns(sweep: &Sweep) -> Vec<String> {
             .iter()
             .map(|d| format!("f_h_refined_n_w{}", format_angle(*d))),
     );
-    c.extend(["q_hold", "status", "error"].map(String::from));
+    c.push("q_hold".to_string());
+    if sweep.weakest {
+        c.extend(WEAKEST_COLUMNS.map(String::from));
+    }
+    c.extend(["status", "error"].map(String::from));
     c
+}
+
+/// The weakest direction's columns, when the sweep asks for it (`weakest = true`).
+pub(super) const WEAKEST_COLUMNS: [&str; 3] = ["w_weakest_deg", "f_h_weakest_n", "q_hold_weakest"];
+
+/// How many numbers follow the inputs in a row: r_min, r_max, Q_grasp, F_h per direction,
+/// Q_hold, and the weakest direction's three when asked for.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
+    directions: usize,
+    weakest: bool,
+}
+
+impl Layout {
+    fn of(sweep: &Sweep) -> Layout {
+        Layout {
+            directions: sweep.directions_deg.len(),
+            weakest: sweep.weakest,
+        }
+    }
+
+    fn metrics(self) -> usize {
+        self.directions
+            + 4
+            + if self.weakest {
+                WEAKEST_COLUMNS.len()
+            } else {
+                0
+            }
+    }
 }
 
 fn schema(sweep: &Sweep) -> Arc<Schema> {
@@ -48,25 +82,34 @@ fn schema(sweep: &Sweep) -> Arc<Schema> {
     Arc::new(Schema::new(fields))
 }
 
-/// Each row's numbers after the inputs: r_min, r_max, Q_grasp, F_h per direction, Q_hold.
-fn metric_values(r: &DesignResult, directions: usize) -> Vec<Option<f64>> {
-    let mut v = Vec::with_capacity(directions + 4);
+/// Each row's numbers after the inputs: r_min, r_max, Q_grasp, F_h per direction, Q_hold, and
+/// the weakest direction (W in degrees, F_h, Q_hold) when the layout has it.
+fn metric_values(r: &DesignResult, layout: Layout) -> Vec<Option<f64>> {
+    let mut v = Vec::with_capacity(layout.metrics());
     match &r.metrics {
         Some(m) => {
             v.extend([m.r_min_mm, m.r_max_mm, Some(m.q_grasp)]);
-            v.extend((0..directions).map(|i| m.f_h_refined_n.get(i).copied()));
+            v.extend((0..layout.directions).map(|i| m.f_h_refined_n.get(i).copied()));
             v.push(m.q_hold);
+            if layout.weakest {
+                let w = m.weakest.as_ref();
+                v.extend([
+                    w.map(|w| w.angle_deg),
+                    w.map(|w| w.f_h_refined_n),
+                    w.map(|w| w.q_hold),
+                ]);
+            }
         }
-        None => v.resize(directions + 4, None),
+        None => v.resize(layout.metrics(), None),
     }
     v
 }
 
 /// A chunk of results as one record batch.
-fn batch(schema: &Arc<Schema>, rows: &[DesignResult], directions: usize) -> RecordBatch {
+fn batch(schema: &Arc<Schema>, rows: &[DesignResult], layout: Layout) -> RecordBatch {
     let inputs = rows.first().map_or(0, |r| r.inputs.len());
     let mut ids = UInt64Builder::with_capacity(rows.len());
-    let mut numbers: Vec<Float64Builder> = (0..inputs + directions + 4)
+    let mut numbers: Vec<Float64Builder> = (0..inputs + layout.metrics())
         .map(|_| Float64Builder::with_capacity(rows.len()))
         .collect();
     let mut status = StringBuilder::new();
@@ -76,7 +119,7 @@ fn batch(schema: &Arc<Schema>, rows: &[DesignResult], directions: usize) -> Reco
         let values = r.inputs.iter().map(|x| Some(*x));
         for (b, x) in numbers
             .iter_mut()
-            .zip(values.chain(metric_values(r, directions)))
+            .zip(values.chain(metric_values(r, layout)))
         {
             b.append_option(x);
         }
@@ -91,11 +134,11 @@ fn batch(schema: &Arc<Schema>, rows: &[DesignResult], directions: usize) -> Reco
 }
 
 /// One CSV record of a result: empty fields for missing numbers.
-fn csv_record(r: &DesignResult, directions: usize) -> Vec<String> {
+fn csv_record(r: &DesignResult, layout: Layout) -> Vec<String> {
     let num = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:?}"));
     let mut rec = vec![r.design_id.to_string()];
     rec.extend(r.inputs.iter().map(|x| num(Some(*x))));
-    rec.extend(metric_values(r, directions).into_iter().map(num));
+    rec.extend(metric_values(r, layout).into_iter().map(num));
     rec.push(r.status.as_str().to_string());
     rec.push(r.error.clone().unwrap_or_default());
     rec
@@ -121,7 +164,7 @@ pub(super) struct PartWriter {
     parquet: ArrowWriter<File>,
     csv: Option<csv::Writer<File>>,
     schema: Arc<Schema>,
-    directions: usize,
+    layout: Layout,
     /// (temporary, final) names.
     files: Vec<(PathBuf, PathBuf)>,
 }
@@ -171,7 +214,7 @@ impl PartWriter {
             parquet,
             csv,
             schema,
-            directions: sweep.directions_deg.len(),
+            layout: Layout::of(sweep),
             files,
         })
     }
@@ -182,13 +225,13 @@ impl PartWriter {
             return Ok(());
         }
         let tmp = &self.files[0].0;
-        let b = batch(&self.schema, rows, self.directions);
+        let b = batch(&self.schema, rows, self.layout);
         self.parquet.write(&b).map_err(|e| output_error(tmp, e))?;
         self.parquet.flush().map_err(|e| output_error(tmp, e))?;
         if let Some(w) = &mut self.csv {
             let tmp = &self.files[1].0;
             for r in rows {
-                w.write_record(csv_record(r, self.directions))
+                w.write_record(csv_record(r, self.layout))
                     .map_err(|e| output_error(tmp, e))?;
             }
         }

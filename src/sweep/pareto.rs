@@ -292,7 +292,7 @@ fn paper_hand(
     front: &[usize],
     candidates: &[usize],
 ) -> PaperHand {
-    let m = evaluate_scenario(&sweep.base, &sweep.directions_deg);
+    let m = evaluate_scenario(&sweep.base, &sweep.directions_deg, sweep.weakest);
     let inputs: Vec<(String, Option<f64>)> = sweep
         .input_columns()
         .into_iter()
@@ -314,6 +314,12 @@ fn paper_hand(
     }
     if let Some(q) = m.q_hold {
         cols.insert("q_hold".into(), q);
+    }
+    if let Some(w) = m.weakest {
+        let values = [w.angle_deg, w.f_h_refined_n, w.q_hold];
+        for (c, x) in super::output::WEAKEST_COLUMNS.iter().zip(values) {
+            cols.insert(c.to_string(), x);
+        }
     }
     let grasps = m.no_grasp.is_none();
     let natural: Option<Vec<f64>> = grasps
