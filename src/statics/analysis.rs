@@ -2,7 +2,7 @@
 //! the ability to grasp, the hold curves, Q_hold, the weakest direction and the pinch saddle.
 
 use super::field::pinch_equilibrium;
-use super::grasp::{find_grasp, radius_search, GraspOutcome, RadiusSearch};
+use super::grasp::{find_grasp, radius_search_from, GraspOutcome, RadiusSearch};
 use super::hold::{
     hold_summary, weakest_direction, weakest_grid_rad, HoldOptions, HoldSummary, WeakestDirection,
 };
@@ -69,19 +69,28 @@ pub struct GraspAndHold {
     pub hold: Option<HoldSummary>,
 }
 
-/// Grasp, radius search and hold curves in `directions_deg` (degrees) of a scenario.
+/// Grasp, radius search and hold curves in `directions_deg` (degrees) of a scenario. The radius
+/// search starts from the scenario's grasp; it and the hold curves are independent and run in
+/// parallel.
 pub fn grasp_and_hold(scenario: &Scenario, directions_deg: &[f64]) -> GraspAndHold {
     let model = StaticModel::new(&scenario.hand, scenario.object_radius_m);
     let grasp = find_grasp(&model);
-    let radii = radius_search(
-        &scenario.hand,
-        scenario.object_radius_m,
-        scenario.analysis.radius_step_m,
+    let (radii, hold) = rayon::join(
+        || {
+            radius_search_from(
+                &scenario.hand,
+                scenario.object_radius_m,
+                scenario.analysis.radius_step_m,
+                &grasp,
+            )
+        },
+        || {
+            grasp.as_ref().ok().map(|g| {
+                let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
+                hold_summary(&model, g, &rad, &HoldOptions::for_scenario(scenario))
+            })
+        },
     );
-    let hold = grasp.as_ref().ok().map(|g| {
-        let rad: Vec<f64> = directions_deg.iter().map(|d| d.to_radians()).collect();
-        hold_summary(&model, g, &rad, &HoldOptions::for_scenario(scenario))
-    });
     GraspAndHold {
         model,
         grasp,

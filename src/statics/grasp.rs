@@ -293,8 +293,21 @@ pub struct RadiusSearch {
 
 /// Grid search for the smallest and largest graspable radii from `start_m` in steps of `step_m`.
 pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
-    let graspable =
-        |r: f64, seed: Option<&HandState>| find_grasp_seeded(&StaticModel::new(hand, r), seed);
+    let start = find_grasp(&StaticModel::new(hand, start_m));
+    radius_search_from(hand, start_m, step_m, &start)
+}
+
+/// [`radius_search`] given the grasp outcome `start` of the start radius (what
+/// [`find_grasp`] gives for a model of `hand` with an object of radius `start_m`), so that a
+/// caller who has it does not search it twice. The downward and the upward scans are
+/// independent and run in parallel; each is the same sequence of grasp searches as one after
+/// the other, so the numbers are too.
+pub fn radius_search_from(
+    hand: &Hand,
+    start_m: f64,
+    step_m: f64,
+    start: &GraspOutcome,
+) -> RadiusSearch {
     let mut out = RadiusSearch {
         start_m,
         step_m,
@@ -304,54 +317,52 @@ pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
         below: None,
         above: None,
     };
-    let start = match graspable(start_m, None) {
+    let start = match start {
         Ok(g) => g.state,
         Err(e) => {
-            out.below = Some((start_m, e));
-            out.above = Some((start_m, e));
+            out.below = Some((start_m, *e));
+            out.above = Some((start_m, *e));
             return out;
         }
     };
-    let mut r_min = start_m;
-    let mut seed = start;
-    for k in 1.. {
-        let r = start_m - step_m * k as f64;
-        if r <= 0.5 * step_m {
-            break;
-        }
-        match graspable(r, Some(&seed)) {
-            Ok(g) => {
-                r_min = r;
-                seed = g.state;
-            }
-            Err(e) => {
-                out.below = Some((r, e));
-                break;
-            }
-        }
-    }
-    let mut r_max = start_m;
-    let mut seed = start;
     let limit = hand.span_m() / std::f64::consts::PI;
-    for k in 1.. {
-        let r = start_m + step_m * k as f64;
-        if r > limit {
-            break;
-        }
-        match graspable(r, Some(&seed)) {
-            Ok(g) => {
-                r_max = r;
-                seed = g.state;
-            }
-            Err(e) => {
-                out.above = Some((r, e));
-                break;
-            }
-        }
-    }
+    let ((r_min, below), (r_max, above)) = rayon::join(
+        || scan_radii(hand, (start_m, &start), -step_m, |r| r > 0.5 * step_m),
+        || scan_radii(hand, (start_m, &start), step_m, |r| r <= limit),
+    );
+    out.below = below;
+    out.above = above;
     out.r_min_m = Some(r_min);
     out.r_max_m = Some(r_max);
     // Eq. 1: Q_grasp = π Δr_obj / S_hand.
     out.q_grasp = std::f64::consts::PI * (r_max - r_min) / hand.span_m();
     out
+}
+
+/// One direction of the radius grid search: from the graspable `start` (radius, grasp state)
+/// in steps of `step_m` (negative: downwards) while `within` the grid's bounds, each radius
+/// seeded by its neighbour's grasp; the last graspable radius and the first that is not, with
+/// the reason.
+fn scan_radii(
+    hand: &Hand,
+    (start_m, start): (f64, &HandState),
+    step_m: f64,
+    within: impl Fn(f64) -> bool,
+) -> (f64, Option<(f64, NoGrasp)>) {
+    let mut last = start_m;
+    let mut seed = *start;
+    for k in 1.. {
+        let r = start_m + step_m * k as f64;
+        if !within(r) {
+            break;
+        }
+        match find_grasp_seeded(&StaticModel::new(hand, r), Some(&seed)) {
+            Ok(g) => {
+                last = r;
+                seed = g.state;
+            }
+            Err(e) => return (last, Some((r, e))),
+        }
+    }
+    (last, None)
 }

@@ -19,7 +19,8 @@ pub struct HoldSummary {
     pub q_hold_refined: f64,
 }
 
-/// Hold curves for `angles_rad` and Q_hold (Eq. 2).
+/// Hold curves for `angles_rad` and Q_hold (Eq. 2). The curves are independent and are
+/// followed in parallel (in the order asked, each the same numbers as alone).
 pub fn hold_summary(
     model: &StaticModel,
     grasp: &Grasp,
@@ -27,7 +28,7 @@ pub fn hold_summary(
     opts: &HoldOptions,
 ) -> HoldSummary {
     let curves: Vec<HoldCurve> = angles_rad
-        .iter()
+        .par_iter()
         .map(|&w| hold_curve(model, grasp, w, opts))
         .collect();
     let scale = model.hand().force_scale_n();
@@ -96,12 +97,16 @@ fn boundary_limit(
     edge: f64,
     w_end: (f64, f64),
 ) -> BoundaryLimit {
+    // The three approach curves and the boundary's own are independent: in parallel.
+    let angles: Vec<f64> = [10.0, 100.0, 1000.0]
+        .iter()
+        .map(|k| edge + (w_end.0 - edge) / k)
+        .chain([edge])
+        .collect();
+    let mut curves: Vec<HoldCurve> = angles.par_iter().map(|&w| f_h(w)).collect();
+    let c = curves.pop().expect("the boundary's curve");
     let mut approach = vec![w_end];
-    for k in [10.0, 100.0, 1000.0] {
-        let w = edge + (w_end.0 - edge) / k;
-        approach.push((w, f_h(w).f_h_refined_n));
-    }
-    let c = f_h(edge);
+    approach.extend(angles.iter().zip(&curves).map(|(&w, c)| (w, c.f_h_refined_n)));
     let monotone = approach.windows(2).all(|p| p[1].1 <= p[0].1 + 1e-12)
         && c.f_h_refined_n <= approach.last().map_or(f64::INFINITY, |p| p.1) + 1e-12;
     let peak = c
