@@ -529,7 +529,11 @@ impl FingerSolver {
         if !self.pose_into(c, mode, x, cfg, &mut dirs) {
             return false;
         }
-        let factor = self.tension_factor(cfg.take_up_m(self.radii()));
+        // T / F_a: exactly 1 at constant tension, without summing the take-up.
+        let factor = match self.cable {
+            CableLaw::Constant => 1.0,
+            CableLaw::Elastic { .. } => self.tension_factor(cfg.take_up_m(self.radii())),
+        };
         cfg.tension_n = self.fa * factor;
         // Eq. 6 from the distal phalanx inwards, with springs and stops:
         // T r_k + spring_k + λ_k = Σ_{touching j ≥ k} F_j e_j·(C − J_k).
@@ -724,9 +728,13 @@ impl FingerSolver {
         let hi = std::f64::consts::PI * 0.98;
         let mut r2 = [0.0; MAX_PHALANGES];
         let mut th2 = [0.0; MAX_PHALANGES];
+        // One scratch configuration for every sample (the mode is fixed, so each evaluation
+        // writes what it reads).
+        let mut scratch = FingerConfig::empty(self.n, mode.set);
         let mut resid = |x: f64| -> Option<f64> {
             th2[k] = x;
-            self.eval(c, mode, &th2, &mut r2).map(|_| r2[k])
+            self.eval_into(c, mode, &th2, &mut r2, &mut scratch)
+                .then_some(r2[k])
         };
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
         let mut prev: (f64, Option<f64>) = (lo, resid(lo));
@@ -916,6 +924,17 @@ impl FingerSolver {
         }
     }
 
+    /// [`Self::solve_mode`] from `seed`, then its stops settled ([`Self::settle_stops`]).
+    fn solve_settled(
+        &self,
+        c: Vec2,
+        mode: Mode,
+        seed: &[f64; MAX_PHALANGES],
+    ) -> Option<FingerConfig> {
+        self.solve_mode(c, mode, seed)
+            .and_then(|cfg| self.settle_stops(c, cfg))
+    }
+
     /// The finger's equilibrium on an object centred at `c` (right-finger frame).
     pub fn solve(
         &self,
@@ -923,14 +942,16 @@ impl FingerSolver {
         hint: Option<&FingerConfig>,
         policy: Policy,
     ) -> Result<FingerConfig, NoFingerEquilibrium> {
+        // The hint's own mode, solved first along a path; kept, so that the seeded search
+        // below does not solve it again.
+        let mut first: Option<(Mode, Option<FingerConfig>)> = None;
         if let (Policy::Continue, Some(h)) = (policy, hint) {
             let mode = Mode::of(h);
-            let cfg = self.solve_mode(c, mode, &self.seed(h, mode));
-            if let Some(cfg) = cfg.and_then(|cfg| self.settle_stops(c, cfg)) {
-                if self.feasible(&cfg) {
-                    return Ok(cfg);
-                }
+            let cfg = self.solve_settled(c, mode, &self.seed(h, mode));
+            if let Some(cfg) = cfg.filter(|cfg| self.feasible(cfg)) {
+                return Ok(cfg);
             }
+            first = Some((mode, cfg));
         }
         // Along a path (Continue) a new contact set appears continuously from the previous
         // configuration, so the hint's angles seed every set. Without a path, or when the most
@@ -939,9 +960,11 @@ impl FingerSolver {
         if let Some(h) = hint {
             for set in self.contact_sets() {
                 for mode in self.modes(set, h.stops) {
-                    if let Some(cfg) = self.solve_mode(c, mode, &self.seed(h, mode)) {
-                        candidates.extend(self.settle_stops(c, cfg));
-                    }
+                    let cfg = match first {
+                        Some((m, cfg)) if m == mode => cfg,
+                        _ => self.solve_settled(c, mode, &self.seed(h, mode)),
+                    };
+                    candidates.extend(cfg);
                 }
             }
         }
