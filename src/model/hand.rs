@@ -11,8 +11,10 @@
 //! surface is the line y = t_p. The right finger is the reference; the left finger is its mirror
 //! image in x = 0 (Eq. 4, A = diag((−1)^i, 1)).
 
-/// Largest number of phalanges per finger the model accepts.
-pub const MAX_PHALANGES: usize = 16;
+/// Largest number of phalanges per finger the model accepts. The finger solver's configurations
+/// hold this many entries per array and are copied in its inner loops, so the bound is kept
+/// small: 8 (it was 16; halving it cut the static model's time by 11-15 %, README "Benchmarks").
+pub const MAX_PHALANGES: usize = 8;
 
 /// Geometry and transmission of a two-finger underactuated hand, in SI units.
 #[derive(Debug, Clone, PartialEq)]

@@ -260,7 +260,7 @@ impl Checker<'_> {
         name
     }
 
-    /// `[hand]`: positive lengths, one radius per phalanx, at most 16 phalanges.
+    /// `[hand]`: positive lengths, one radius per phalanx, at most [`MAX_PHALANGES`] (8) phalanges.
     pub(super) fn hand(&mut self, h: &RawHand) -> Hand {
         let b = self.positive(&h.half_palm_width_mm, "hand.half_palm_width_mm");
         let t = self.positive(&h.thickness_mm, "hand.thickness_mm");
