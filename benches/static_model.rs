@@ -1,7 +1,9 @@
 //! Benchmarks of the static model (issue targets on the 2-core machine):
 //! (a) one finger-configuration solve, (b) the full Table 3 for both paper hands (< 50 ms), and
 //! the same table of the real-finger scenarios (what springs, stops and an elastic cable cost),
-//! (c) the weakest-direction search over 1°..179° (< 1 s).
+//! (c) the weakest-direction search over 1°..179° (< 1 s), (d) the stages of one design of a
+//! sweep (issue 12): the grasp search, the radius search, the hold curves in Table 3's three
+//! directions.
 
 // criterion's macros generate undocumented public functions.
 #![allow(missing_docs)]
@@ -97,6 +99,27 @@ fn benches(c: &mut Criterion) {
             b.iter(|| {
                 weakest_direction(&model, &g, &grid, 1e-4f64.to_radians(), &opts, &Silent).unwrap()
             })
+        });
+    }
+    group.finish();
+
+    // (d) the stages of one design: grasp search, radius search (it searches the start radius's
+    // grasp again), hold curves at 30°, 60°, 90°
+    let mut group = c.benchmark_group("d_stages");
+    group.sample_size(20);
+    for s in [&two, &three] {
+        let model = StaticModel::new(&s.hand, s.object_radius_m);
+        let g = find_grasp(&model).unwrap();
+        let opts = HoldOptions::for_scenario(s);
+        let dirs: Vec<f64> = [30.0f64, 60.0, 90.0].iter().map(|d| d.to_radians()).collect();
+        group.bench_function(format!("grasp_search/{}", s.name), |b| {
+            b.iter(|| find_grasp(black_box(&model)).unwrap())
+        });
+        group.bench_function(format!("radius_search/{}", s.name), |b| {
+            b.iter(|| radius_search(&s.hand, black_box(s.object_radius_m), 1e-3))
+        });
+        group.bench_function(format!("hold_curves/{}", s.name), |b| {
+            b.iter(|| hold_summary(&model, &g, black_box(&dirs), &opts))
         });
     }
     group.finish();
