@@ -111,7 +111,10 @@ fn benches(c: &mut Criterion) {
         let model = StaticModel::new(&s.hand, s.object_radius_m);
         let g = find_grasp(&model).unwrap();
         let opts = HoldOptions::for_scenario(s);
-        let dirs: Vec<f64> = [30.0f64, 60.0, 90.0].iter().map(|d| d.to_radians()).collect();
+        let dirs: Vec<f64> = [30.0f64, 60.0, 90.0]
+            .iter()
+            .map(|d| d.to_radians())
+            .collect();
         group.bench_function(format!("grasp_search/{}", s.name), |b| {
             b.iter(|| find_grasp(black_box(&model)).unwrap())
         });

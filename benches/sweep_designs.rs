@@ -40,13 +40,21 @@ fn evaluate(sweep: &Sweep, ids: &[u64]) -> usize {
 
 fn benches(c: &mut Criterion) {
     let two = Sweep::from_file(Path::new("sweeps/two_phalanx_ratio_split.toml"), 1 << 20).unwrap();
-    let three =
-        Sweep::from_str_named(THREE_PHALANX_RATIOS, "three_phalanx_ratios", Path::new("."), 1 << 20)
-            .unwrap();
+    let three = Sweep::from_str_named(
+        THREE_PHALANX_RATIOS,
+        "three_phalanx_ratios",
+        Path::new("."),
+        1 << 20,
+    )
+    .unwrap();
     let all = |s: &Sweep| (0..s.design_count() as u64).collect::<Vec<u64>>();
     let families = [
         ("two_phalanx_ratio_split", &two, all(&two)),
-        ("three_phalanx_ratios_every_4th", &three, all(&three).into_iter().step_by(4).collect()),
+        (
+            "three_phalanx_ratios_every_4th",
+            &three,
+            all(&three).into_iter().step_by(4).collect(),
+        ),
     ];
     let mut group = c.benchmark_group("sweep_designs");
     group

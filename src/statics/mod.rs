@@ -21,7 +21,9 @@ pub mod hold;
 
 pub use analysis::{analyse, StaticAnalysis, StaticRequest};
 pub use finger::{CableLaw, FingerConfig, FingerSolver, Mode, NoFingerEquilibrium, Policy};
-pub use grasp::{find_grasp, radius_search, radius_search_from, Grasp, GraspOutcome, NoGrasp, RadiusSearch};
+pub use grasp::{
+    find_grasp, radius_search, radius_search_from, Grasp, GraspOutcome, NoGrasp, RadiusSearch,
+};
 pub use hold::{
     hold_curve, hold_summary, weakest_direction, weakest_grid_rad, BoundaryLimit, CurveEnd,
     HoldCurve, HoldOptions, HoldPoint, HoldSummary, PointKind, WeakestDirection,

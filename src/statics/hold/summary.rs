@@ -106,7 +106,12 @@ fn boundary_limit(
     let mut curves: Vec<HoldCurve> = angles.par_iter().map(|&w| f_h(w)).collect();
     let c = curves.pop().expect("the boundary's curve");
     let mut approach = vec![w_end];
-    approach.extend(angles.iter().zip(&curves).map(|(&w, c)| (w, c.f_h_refined_n)));
+    approach.extend(
+        angles
+            .iter()
+            .zip(&curves)
+            .map(|(&w, c)| (w, c.f_h_refined_n)),
+    );
     let monotone = approach.windows(2).all(|p| p[1].1 <= p[0].1 + 1e-12)
         && c.f_h_refined_n <= approach.last().map_or(f64::INFINITY, |p| p.1) + 1e-12;
     let peak = c
