@@ -9,8 +9,8 @@ use crate::model::{ContactModel, Scenario};
 use crate::progress::{silent, SharedProgress};
 use crate::record::mcap::{McapRecorder, McapScene};
 use crate::record::{
-    read_curve, CurveError, Format, NamedComparison, Outcome, PairOutcome, Published, RecordError,
-    Recorder, Recorders, QUASI_STATIC_END_KEY,
+    read_curve, rerun_file, run_metadata, CurveError, Format, NamedComparison, Outcome,
+    PairOutcome, Published, RecordError, Recorders, QUASI_STATIC_END_KEY,
 };
 use crate::rig::{run_pull, Perturbation, PullSetup, RigError, RigRun};
 use crate::statics::{find_grasp, hold_curve, Grasp, HoldCurve, HoldOptions, NoGrasp, StaticModel};
@@ -61,6 +61,17 @@ pub enum RerunOutput {
     File,
     /// The file, and a live stream to a spawned viewer.
     FileAndViewer,
+}
+
+impl RerunOutput {
+    /// Whether a Rerun file is asked for, and then whether it is also streamed to a viewer.
+    pub fn spawn(self) -> Option<bool> {
+        match self {
+            RerunOutput::None => None,
+            RerunOutput::File => Some(false),
+            RerunOutput::FileAndViewer => Some(true),
+        }
+    }
 }
 
 impl Default for PullRequest {
@@ -380,57 +391,23 @@ impl<'a> PullTest<'a> {
         let Some(dir) = &self.request.out_dir else {
             return Ok(recorders);
         };
-        let scene = McapScene {
-            hand: self.scenario.hand.clone(),
-            radius_m: self.scenario.object_radius_m,
-            angle_rad: angle_deg.to_radians(),
-            depth_m: self.scenario.rig.depth_m,
-            rolling_discs: self.scenario.rig.contact_model == ContactModel::RollingDiscs,
-            one_finger: self.scenario.rig.one_finger(),
-        };
+        let scene = McapScene::of(&self.scenario, angle_deg.to_radians());
         let target = dir.join(format!("{stem}.mcap"));
         let mcap = McapRecorder::create(&target, self.request.force, &scene)?;
         recorders.0.push(Box::new(mcap));
-        if let Some(r) = self.rerun_recorder(dir, stem, angle_deg)? {
-            recorders.0.push(r);
+        if let Some(spawn) = self.request.rerun.spawn() {
+            let s = &self.scenario;
+            let rrd = rerun_file(
+                dir,
+                stem,
+                s,
+                angle_deg.to_radians(),
+                self.request.force,
+                spawn,
+            )?;
+            recorders.0.extend(rrd);
         }
         Ok(recorders)
-    }
-
-    #[cfg(feature = "rerun")]
-    fn rerun_recorder(
-        &self,
-        dir: &std::path::Path,
-        stem: &str,
-        angle_deg: f64,
-    ) -> Result<Option<Box<dyn Recorder>>, PullError> {
-        use crate::record::rerun::{RrdRecorder, RrdScene};
-        if self.request.rerun == RerunOutput::None {
-            return Ok(None);
-        }
-        let scene = RrdScene {
-            id: stem,
-            hand: &self.scenario.hand,
-            radius_m: self.scenario.object_radius_m,
-            angle_rad: angle_deg.to_radians(),
-            spawn: self.request.rerun == RerunOutput::FileAndViewer,
-        };
-        let target = dir.join(format!("{stem}.rrd"));
-        Ok(Some(Box::new(RrdRecorder::create(
-            &target,
-            self.request.force,
-            &scene,
-        )?)))
-    }
-
-    #[cfg(not(feature = "rerun"))]
-    fn rerun_recorder(
-        &self,
-        _dir: &std::path::Path,
-        _stem: &str,
-        _angle_deg: f64,
-    ) -> Result<Option<Box<dyn Recorder>>, PullError> {
-        Ok(None)
     }
 
     fn io_error(&self, stem: &str, source: std::io::Error) -> PullError {
@@ -497,19 +474,7 @@ impl<'a> PullTest<'a> {
     fn metadata(&self, angle_deg: f64) -> BTreeMap<String, String> {
         let s = &self.scenario;
         let r = &s.rig;
-        let mut m = BTreeMap::new();
-        m.insert("scenario".into(), s.name.clone());
-        m.insert("scenario_file".into(), s.file.clone());
-        m.insert("scenario_text".into(), s.text.clone());
-        m.insert("direction_deg".into(), format!("{angle_deg}"));
-        m.insert("contact_model".into(), r.contact_model.to_string());
-        m.insert("time_step_s".into(), format!("{}", r.time_step()));
-        m.insert("substeps".into(), format!("{}", r.substeps));
-        m.insert("pgs_iterations".into(), format!("{}", r.pgs()));
-        let (mu, mu_palm) = r.object_friction();
-        m.insert("friction_coefficient".into(), format!("{mu}"));
-        m.insert("palm_friction_coefficient".into(), format!("{mu_palm}"));
-        m.insert("sample_rate_hz".into(), format!("{}", r.sample_rate_hz));
+        let mut m = run_metadata(s, angle_deg);
         m.insert(
             "speed_mm_per_s".into(),
             format!("{}", s.pull.speed_m_per_s * 1e3),

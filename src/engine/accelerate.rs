@@ -13,7 +13,7 @@ use crate::model::{ContactModel, Scenario};
 use crate::progress::{silent, SharedProgress};
 use crate::pulltest::RerunOutput;
 use crate::record::mcap::{McapRecorder, McapScene, PALM_MOTION};
-use crate::record::{Format, Outcome, RecordError, Recorder, Recorders};
+use crate::record::{rerun_file, run_metadata, Format, Outcome, RecordError, Recorder, Recorders};
 use crate::rig::{run_accelerate, AccelerateRun, AccelerateSetup, PullSetup, RigError};
 use crate::rig::{RigSample, SampleSink};
 use crate::statics::{find_grasp, hold_curve, Grasp, HoldCurve, HoldOptions, NoGrasp, StaticModel};
@@ -276,73 +276,27 @@ impl Test<'_> {
             return Ok(sinks);
         };
         let stem = self.stem(angle_deg);
-        let scene = McapScene {
-            hand: self.s.hand.clone(),
-            radius_m: self.s.object_radius_m,
-            angle_rad: angle_deg.to_radians(),
-            depth_m: self.s.rig.depth_m,
-            rolling_discs: self.s.rig.contact_model == ContactModel::RollingDiscs,
-            one_finger: false,
-        };
+        let scene = McapScene::of(self.s, angle_deg.to_radians());
         let target = dir.join(format!("{stem}.mcap"));
         let mut mcap = McapRecorder::create(&target, self.req.force, &scene)?;
         mcap.add_json_channel(PALM_MOTION, "handrig.Palm", &palm_schema())?;
         sinks.mcap = Some(mcap);
-        sinks.rrd = self.rerun_recorder(dir, &stem, angle_deg)?;
-        Ok(sinks)
-    }
-
-    #[cfg(feature = "rerun")]
-    fn rerun_recorder(
-        &self,
-        dir: &std::path::Path,
-        stem: &str,
-        angle_deg: f64,
-    ) -> Result<Option<Box<dyn Recorder>>, AccelerateError> {
-        use crate::record::rerun::{RrdRecorder, RrdScene};
-        if self.req.rerun == RerunOutput::None {
-            return Ok(None);
+        if let Some(spawn) = self.req.rerun.spawn() {
+            let angle_rad = angle_deg.to_radians();
+            sinks.rrd = rerun_file(dir, &stem, self.s, angle_rad, self.req.force, spawn)?;
         }
-        let scene = RrdScene {
-            id: stem,
-            hand: &self.s.hand,
-            radius_m: self.s.object_radius_m,
-            angle_rad: angle_deg.to_radians(),
-            spawn: self.req.rerun == RerunOutput::FileAndViewer,
-        };
-        let target = dir.join(format!("{stem}.rrd"));
-        let r = RrdRecorder::create(&target, self.req.force, &scene)?;
-        Ok(Some(Box::new(r)))
-    }
-
-    #[cfg(not(feature = "rerun"))]
-    fn rerun_recorder(
-        &self,
-        _dir: &std::path::Path,
-        _stem: &str,
-        _angle_deg: f64,
-    ) -> Result<Option<Box<dyn Recorder>>, AccelerateError> {
-        Ok(None)
+        Ok(sinks)
     }
 
     /// The scenario and settings every recording of direction `angle_deg` carries.
     fn metadata(&self, angle_deg: f64, curve: &HoldCurve) -> BTreeMap<String, String> {
         let s = self.s;
         let a = &s.accelerate;
-        let mut m = BTreeMap::new();
+        let mut m = run_metadata(s, angle_deg);
         let mut put = |k: &str, v: String| {
             m.insert(k.to_string(), v);
         };
         put("test", "accelerate".into());
-        put("scenario", s.name.clone());
-        put("scenario_file", s.file.clone());
-        put("scenario_text", s.text.clone());
-        put("direction_deg", format!("{angle_deg}"));
-        put("contact_model", s.rig.contact_model.to_string());
-        put("time_step_s", format!("{}", s.rig.time_step()));
-        put("substeps", format!("{}", s.rig.substeps));
-        put("pgs_iterations", format!("{}", s.rig.pgs()));
-        put("sample_rate_hz", format!("{}", s.rig.sample_rate_hz));
         put("jerk_m_per_s3", format!("{}", a.jerk_m_per_s3));
         put("loss_distance_mm", format!("{}", a.loss_distance_m * 1e3));
         put("static_f_h_refined_n", format!("{}", curve.f_h_refined_n));

@@ -14,7 +14,7 @@ pub mod rerun;
 pub use baseline::{compare_dirs, NamedComparison, PairOutcome};
 pub use curves::{read_curve, read_curve_csv, CurveError, QUASI_STATIC_END_KEY};
 
-use crate::model::{ContactEvent, Side};
+use crate::model::{ContactEvent, Scenario, Side};
 use crate::rig::{RigSample, SampleSink};
 use crate::statics::HoldCurve;
 use std::collections::BTreeMap;
@@ -155,6 +155,65 @@ impl Recorder for NullRecorder {
     fn finish(self: Box<Self>, _outcome: &Outcome) -> Result<Option<Published>, RecordError> {
         Ok(None)
     }
+}
+
+/// The scenario and the rig's settings that every recording of `s` in direction `angle_deg`
+/// carries in its metadata (a pull or an acceleration test adds its own keys).
+pub fn run_metadata(s: &Scenario, angle_deg: f64) -> BTreeMap<String, String> {
+    let r = &s.rig;
+    let (mu, mu_palm) = r.object_friction();
+    let mut m = BTreeMap::new();
+    let mut put = |k: &str, v: String| {
+        m.insert(k.to_string(), v);
+    };
+    put("scenario", s.name.clone());
+    put("scenario_file", s.file.clone());
+    put("scenario_text", s.text.clone());
+    put("direction_deg", format!("{angle_deg}"));
+    put("contact_model", r.contact_model.to_string());
+    put("time_step_s", format!("{}", r.time_step()));
+    put("substeps", format!("{}", r.substeps));
+    put("pgs_iterations", format!("{}", r.pgs()));
+    put("friction_coefficient", format!("{mu}"));
+    put("palm_friction_coefficient", format!("{mu_palm}"));
+    put("sample_rate_hz", format!("{}", r.sample_rate_hz));
+    m
+}
+
+/// The Rerun recording `<dir>/<stem>.rrd` of `s` in direction `angle_rad`, also streamed to a
+/// spawned viewer with `spawn`; `None` when handrig is built without the `rerun` feature.
+#[cfg(feature = "rerun")]
+pub fn rerun_file(
+    dir: &Path,
+    stem: &str,
+    s: &Scenario,
+    angle_rad: f64,
+    force: bool,
+    spawn: bool,
+) -> Result<Option<Box<dyn Recorder>>, RecordError> {
+    let scene = rerun::RrdScene {
+        id: stem,
+        hand: &s.hand,
+        radius_m: s.object_radius_m,
+        angle_rad,
+        spawn,
+    };
+    let target = dir.join(format!("{stem}.rrd"));
+    let r = rerun::RrdRecorder::create(&target, force, &scene)?;
+    Ok(Some(Box::new(r)))
+}
+
+/// Without the `rerun` feature there is no Rerun recording.
+#[cfg(not(feature = "rerun"))]
+pub fn rerun_file(
+    _dir: &Path,
+    _stem: &str,
+    _s: &Scenario,
+    _angle_rad: f64,
+    _force: bool,
+    _spawn: bool,
+) -> Result<Option<Box<dyn Recorder>>, RecordError> {
+    Ok(None)
 }
 
 /// Several recorders of one pull, fed the same data.

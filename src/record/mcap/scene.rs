@@ -17,7 +17,7 @@
 //! ([`ARROW_MM_PER_N`], as in the Rerun view).
 
 use crate::math::Vec2;
-use crate::model::{Hand, Side};
+use crate::model::{ContactModel, Hand, Scenario, Side};
 use crate::record::{phalanx_rgb, ARROW_MM_PER_N};
 use crate::rig::{BodyPose, RigSample};
 use foxglove::messages::{
@@ -152,6 +152,18 @@ fn entity(t: &Timestamp, frame: &str, id: &str, part: &str) -> SceneEntity {
 }
 
 impl McapScene {
+    /// The scene of `s`'s rig pulled (or accelerated) along W = `angle_rad`.
+    pub fn of(s: &Scenario, angle_rad: f64) -> McapScene {
+        McapScene {
+            hand: s.hand.clone(),
+            radius_m: s.object_radius_m,
+            angle_rad,
+            depth_m: s.rig.depth_m,
+            rolling_discs: s.rig.contact_model == ContactModel::RollingDiscs,
+            one_finger: s.rig.one_finger(),
+        }
+    }
+
     /// Phalanx `j` of `side` in its own frame: the box and the cable along it, on its top face.
     fn phalanx(&self, t: &Timestamp, side: Side, j: usize) -> SceneEntity {
         let frame = phalanx_frame(side, j);
