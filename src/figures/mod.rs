@@ -473,24 +473,41 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &FigureData, k: &K
     }
 }
 
-fn render(out: &Path, stem: &str, d: &FigureData, k: &Kind) -> Result<Vec<PathBuf>, FigureError> {
+/// A figure that draws itself on any plotters backend.
+trait Figure {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult;
+}
+
+/// Write `fig` as `out/stem.png` and `out/stem.svg`; returns the two files.
+fn png_and_svg(out: &Path, stem: &str, fig: &impl Figure) -> Result<Vec<PathBuf>, FigureError> {
     let png = out.join(format!("{stem}.png"));
     let svg = out.join(format!("{stem}.svg"));
+    let failed = |path: &Path| {
+        let path = path.to_path_buf();
+        move |what| FigureError::Draw { path, what }
+    };
     {
         let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, d, k).map_err(|what| FigureError::Draw {
-            path: png.clone(),
-            what,
-        })?;
+        fig.draw(&root).map_err(failed(&png))?;
     }
     {
         let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, d, k).map_err(|what| FigureError::Draw {
-            path: svg.clone(),
-            what,
-        })?;
+        fig.draw(&root).map_err(failed(&svg))?;
     }
     Ok(vec![png, svg])
+}
+
+/// One of the paper's figures of `FigureData`.
+struct Paper<'a>(&'a FigureData, &'a Kind);
+
+impl Figure for Paper<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        draw(root, self.0, self.1)
+    }
+}
+
+fn render(out: &Path, stem: &str, d: &FigureData, k: &Kind) -> Result<Vec<PathBuf>, FigureError> {
+    png_and_svg(out, stem, &Paper(d, k))
 }
 
 /// Write every figure of `d` into `out` as PNG and SVG; returns the files written.
@@ -534,21 +551,30 @@ pub fn write_line_figure(
         path: out.to_path_buf(),
         source,
     })?;
-    let png = out.join(format!("{stem}.png"));
-    let svg = out.join(format!("{stem}.svg"));
-    let failed = |path: &Path| {
-        let path = path.to_path_buf();
-        move |what| FigureError::Draw { path, what }
-    };
-    {
-        let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
-        line_chart(&root, title, xlabel, ylabel, lines, &[]).map_err(failed(&png))?;
+    png_and_svg(
+        out,
+        stem,
+        &Lines {
+            title,
+            xlabel,
+            ylabel,
+            lines,
+        },
+    )
+}
+
+/// A line chart of named series.
+struct Lines<'a> {
+    title: &'a str,
+    xlabel: &'a str,
+    ylabel: &'a str,
+    lines: &'a [Series],
+}
+
+impl Figure for Lines<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        line_chart(root, self.title, self.xlabel, self.ylabel, self.lines, &[])
     }
-    {
-        let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
-        line_chart(&root, title, xlabel, ylabel, lines, &[]).map_err(failed(&svg))?;
-    }
-    Ok(vec![png, svg])
 }
 
 /// Draw a comparison as PNG (or SVG, by the extension of `path`): both curves, F against u, with

@@ -2,7 +2,7 @@
 //! front highlighted) and metric maps over two chosen columns (colour = Q_grasp or Q_hold), with
 //! the paper's hand (the sweep's base scenario) marked on each.
 
-use super::{axes, e2s, register_font, DrawResult, FigureError, HEIGHT, WIDTH};
+use super::{axes, e2s, png_and_svg, register_font, DrawResult, Figure, FigureError, WIDTH};
 use crate::sweep::{Front, SweepTable};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -316,22 +316,17 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: &Sources, p: &Plot
     }
 }
 
+/// One plot of a sweep's sources.
+struct SweepPlot<'a>(&'a Sources<'a>, &'a Plot<'a>);
+
+impl Figure for SweepPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult {
+        draw(root, self.0, self.1)
+    }
+}
+
 fn render(out: &Path, stem: &str, s: &Sources, p: &Plot) -> Result<Vec<PathBuf>, FigureError> {
-    let png = out.join(format!("{stem}.png"));
-    let svg = out.join(format!("{stem}.svg"));
-    let failed = |path: &Path| {
-        let path = path.to_path_buf();
-        move |what| FigureError::Draw { path, what }
-    };
-    {
-        let root = BitMapBackend::new(&png, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, s, p).map_err(failed(&png))?;
-    }
-    {
-        let root = SVGBackend::new(&svg, (WIDTH, HEIGHT)).into_drawing_area();
-        draw(&root, s, p).map_err(failed(&svg))?;
-    }
-    Ok(vec![png, svg])
+    png_and_svg(out, stem, &SweepPlot(s, p))
 }
 
 /// Write the front (`front.png`, `.svg`) and, with `map = Some((x, y))`, the maps of Q_grasp
