@@ -5,7 +5,7 @@ use super::designs::{latin_hypercube, Sampling, Spec, Target, Vary};
 use super::keys::ScenarioKey;
 use super::totals::{is_fraction, FixedTotal, RawFixedTotal};
 use super::{Sweep, SweepError};
-use crate::model::{format_angle, problem_at, syntax_problem, Problem, Scenario};
+use crate::model::{format_angle, problem_at, syntax_problem, Problem, Scenario, ScenarioError};
 use serde::Deserialize;
 use sha2::{Digest, Sha256};
 use std::ops::Range;
@@ -112,19 +112,9 @@ impl Sweep {
         dir: &Path,
         max_designs: u64,
     ) -> Result<Sweep, SweepError> {
-        let invalid = |problems| SweepError::Invalid {
-            file: file.to_string(),
-            problems,
-        };
-        let raw: RawSweep =
-            toml::from_str(text).map_err(|e| invalid(vec![syntax_problem(text, &e)]))?;
-        let base_path = dir.join(raw.base.get_ref());
-        let base = Scenario::from_file(&base_path).map_err(|error| SweepError::Base {
-            file: file.to_string(),
-            line: problem_at(text, raw.base.span(), "base", "").line,
-            error,
-        })?;
-        Sweep::with_base(text, file, raw, base, max_designs)
+        Sweep::from_text(text, file, max_designs, |base| {
+            Scenario::from_file(&dir.join(base))
+        })
     }
 
     /// A sweep as stored in a part's metadata: its text, its file's name and the base
@@ -135,19 +125,28 @@ impl Sweep {
         base_text: &str,
         max_designs: u64,
     ) -> Result<Sweep, SweepError> {
-        let invalid = |problems| SweepError::Invalid {
+        Sweep::from_text(text, file, max_designs, |base| {
+            Scenario::from_str_named(base_text, &format!("{base} (the base stored with {file})"))
+        })
+    }
+
+    /// Parse sweep text, get its base scenario from `load_base` (given the `base` key's value),
+    /// then validate the sweep over it; a base that fails is an error at the `base` key's line.
+    fn from_text(
+        text: &str,
+        file: &str,
+        max_designs: u64,
+        load_base: impl FnOnce(&str) -> Result<Scenario, ScenarioError>,
+    ) -> Result<Sweep, SweepError> {
+        let raw: RawSweep = toml::from_str(text).map_err(|e| SweepError::Invalid {
             file: file.to_string(),
-            problems,
-        };
-        let raw: RawSweep =
-            toml::from_str(text).map_err(|e| invalid(vec![syntax_problem(text, &e)]))?;
-        let named = format!("{} (the base stored with {file})", raw.base.get_ref());
-        let base =
-            Scenario::from_str_named(base_text, &named).map_err(|error| SweepError::Base {
-                file: file.to_string(),
-                line: problem_at(text, raw.base.span(), "base", "").line,
-                error,
-            })?;
+            problems: vec![syntax_problem(text, &e)],
+        })?;
+        let base = load_base(raw.base.get_ref()).map_err(|error| SweepError::Base {
+            file: file.to_string(),
+            line: problem_at(text, raw.base.span(), "base", "").line,
+            error,
+        })?;
         Sweep::with_base(text, file, raw, base, max_designs)
     }
 
