@@ -343,18 +343,18 @@ fn nudge(rig: &mut RigWorld, s: &Scenario, settled: Vec2) -> Result<(f64, f64), 
         rig.step();
     }
     rig.set_object_force(Vec2::zeros());
-    for _ in 0..steps(RECOVER_S) {
+    for k in 1..=steps(RECOVER_S) {
         rig.apply_joint_torques();
         rig.step();
         if let Some(what) = rig.non_finite() {
-            return Err(RigError::BlowUp {
-                scenario: s.name.clone(),
-                time_s: 0.0,
-                u_mm: 0.0,
-                quantity: format!("non-finite {what} after the nudge"),
-                value: f64::NAN,
-                limit: 0.0,
-            });
+            // The time counts from the end of the push.
+            let after_nudge = format!("{what} after the nudge");
+            return Err(RigError::non_finite(
+                &s.name,
+                k as f64 * dt,
+                0.0,
+                &after_nudge,
+            ));
         }
     }
     Ok(((rig.object_position() - settled).norm(), rig.object_speed()))

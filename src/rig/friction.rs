@@ -137,14 +137,7 @@ impl Bench {
         self.t += self.dt;
         match self.rig.non_finite() {
             None => Ok(()),
-            Some(what) => Err(RigError::BlowUp {
-                scenario: "friction check".into(),
-                time_s: self.t,
-                u_mm: 0.0,
-                quantity: format!("non-finite {what}"),
-                value: f64::NAN,
-                limit: 0.0,
-            }),
+            Some(what) => Err(RigError::non_finite("friction check", self.t, 0.0, &what)),
         }
     }
 

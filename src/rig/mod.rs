@@ -112,3 +112,18 @@ pub enum RigError {
     #[error("recording interrupted: {0}")]
     Sink(#[from] std::io::Error),
 }
+
+impl RigError {
+    /// A body state became non-finite (`what`, from [`RigWorld::non_finite`]) at `time_s` and
+    /// travel `u_m`.
+    pub fn non_finite(scenario: &str, time_s: f64, u_m: f64, what: &str) -> RigError {
+        RigError::BlowUp {
+            scenario: scenario.to_string(),
+            time_s,
+            u_mm: u_m * 1e3,
+            quantity: format!("non-finite {what}"),
+            value: f64::NAN,
+            limit: 0.0,
+        }
+    }
+}

@@ -260,7 +260,7 @@ impl Watch<'_> {
             limit,
         };
         if let Some(what) = rig.non_finite() {
-            return Err(blow(&format!("non-finite {what}"), f64::NAN, 0.0));
+            return Err(RigError::non_finite(self.scenario, t, u, &what));
         }
         if v > self.spec.max_speed_m_per_s {
             return Err(blow("speed (m/s)", v, self.spec.max_speed_m_per_s));
