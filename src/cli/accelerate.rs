@@ -1,7 +1,7 @@
 //! `handrig accelerate`: the EURON holding test, the palm accelerated until the object is lost.
 
-use super::{check_directions, load};
-use anyhow::{bail, Context, Result};
+use super::{check_directions, load, stop_on_signals};
+use anyhow::{bail, Result};
 use clap::Args;
 use handrig::engine::accelerate::{run_accelerate_test, AccelerateError, AccelerateRequest};
 use handrig::progress::SharedProgress;
@@ -9,8 +9,6 @@ use handrig::pulltest::RerunOutput;
 use handrig::{ContactModel, RigError};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 #[derive(Args)]
 pub struct AccelerateArgs {
@@ -52,11 +50,7 @@ pub fn run(a: &AccelerateArgs, progress: SharedProgress) -> Result<ExitCode> {
             bail!("--jerk: {j} is not a finite number greater than zero (m/s³)");
         }
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(sig, Arc::clone(&stop))
-            .context("installing the signal handler")?;
-    }
+    let stop = stop_on_signals()?;
     let req = AccelerateRequest {
         directions_deg: (!a.directions.is_empty()).then(|| a.directions.clone()),
         contact_model: a.contact_model,

@@ -92,6 +92,18 @@ fn defaults<T: Args + FromArgMatches>() -> T {
     T::from_arg_matches(&cmd.get_matches_from(["handrig"])).expect("every argument has a default")
 }
 
+/// A flag raised by Ctrl-C or SIGTERM: the running pull or test stops, its recording is finished
+/// and marked incomplete.
+fn stop_on_signals() -> Result<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+    use anyhow::Context;
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, std::sync::Arc::clone(&stop))
+            .context("installing the signal handler")?;
+    }
+    Ok(stop)
+}
+
 /// The scenario file, or the built-in two-phalanx hand.
 fn load(path: &Option<PathBuf>) -> Result<Scenario> {
     Ok(match path {

@@ -1,6 +1,6 @@
 //! `handrig pull`: the virtual pull test, rig against static model per direction.
 
-use super::{check_directions, load, TolArgs};
+use super::{check_directions, load, stop_on_signals, TolArgs};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use handrig::figures::write_comparison_plot;
@@ -14,8 +14,6 @@ use handrig::{
 };
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::AtomicBool;
-use std::sync::Arc;
 
 #[derive(Args)]
 pub struct PullArgs {
@@ -94,12 +92,7 @@ pub fn run(a: &PullArgs, progress: SharedProgress) -> Result<ExitCode> {
     if a.spawn && !cfg!(feature = "rerun") {
         bail!("--spawn: this handrig was built without the `rerun` feature");
     }
-    // Ctrl-C / SIGTERM: the running pull stops, its recording is finished and marked incomplete.
-    let stop = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(sig, Arc::clone(&stop))
-            .context("installing the signal handler")?;
-    }
+    let stop = stop_on_signals()?;
     let req = PullRequest {
         stop: Some(stop),
         progress,
