@@ -107,3 +107,31 @@ fn the_json_reports_the_infimum_beside_the_grid_minimum() {
     assert_eq!(w["limit"]["approach"].as_array().unwrap().len(), 4);
     assert!(w["limit"]["peak"]["contacts"].is_string());
 }
+
+/// The grid takes F_h past 90° from the mirror direction (the grasp is its own mirror image):
+/// each such value is the one of the curve actually pulled there, for both hands.
+#[test]
+fn the_grid_past_ninety_degrees_is_the_mirror_of_the_curves_below() {
+    for file in ["scenarios/two_phalanx.toml", "scenarios/three_phalanx.toml"] {
+        let s = Scenario::from_file(Path::new(file)).unwrap();
+        let (model, g, w) = weakest(&s.hand, &s);
+        assert!(g.state.is_mirror_symmetric(), "{file}");
+        let opts = HoldOptions::for_scenario(&s);
+        for deg in [91.0, 120.0, 150.0, 179.0] {
+            let &(wr, f) = w
+                .grid
+                .iter()
+                .find(|(wr, _)| (wr.to_degrees() - deg).abs() < 1e-9)
+                .unwrap();
+            let pulled = hold_curve(&model, &g, wr, &opts).f_h_refined_n;
+            assert!(
+                (pulled - f).abs() <= 1e-9 * pulled,
+                "{file} W = {deg}°: grid {f}, pulled there {pulled}"
+            );
+        }
+        // Off the symmetry line the state is not its own mirror image, and nothing is mirrored.
+        let mut off = g.state;
+        off.position.x += 1e-6;
+        assert!(!off.is_mirror_symmetric());
+    }
+}

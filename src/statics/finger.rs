@@ -114,6 +114,32 @@ impl FingerConfig {
         }
     }
 
+    /// Whether `other` is this configuration, bit for bit.
+    pub fn is_the_same(&self, other: &FingerConfig) -> bool {
+        let bits = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        let points = |a: &[Vec2], b: &[Vec2]| {
+            a.iter()
+                .zip(b)
+                .all(|(p, q)| bits(p.as_slice(), q.as_slice()))
+        };
+        self.n == other.n
+            && self.mode() == other.mode()
+            && self.tip == other.tip
+            && bits(&self.theta, &other.theta)
+            && bits(&self.phi, &other.phi)
+            && bits(&self.p, &other.p)
+            && bits(&self.force, &other.force)
+            && bits(&self.gap, &other.gap)
+            && bits(&self.stop_torque, &other.stop_torque)
+            && bits(&self.spring_torque, &other.spring_torque)
+            && bits(
+                &[self.residual, self.tension_n],
+                &[other.residual, other.tension_n],
+            )
+            && points(&self.joints, &other.joints)
+            && points(&[self.tip_normal], &[other.tip_normal])
+    }
+
     /// The finger's mode: its touching phalanges, its joints on stops, and whether the cable is
     /// slack. A change of mode along a pull is an event.
     pub fn mode(&self) -> (ContactSet, Stops, bool, bool) {

@@ -107,6 +107,13 @@ impl HandState {
     pub fn same_contacts(&self, other: &HandState) -> bool {
         self.left.mode() == other.left.mode() && self.right.mode() == other.right.mode()
     }
+
+    /// Whether the state is its own mirror image in the symmetry line X = 0: the object on the
+    /// line and the left finger (in its mirrored frame) the right one, bit for bit. The two
+    /// fingers being the same finger, every path from such a state has a mirror path.
+    pub fn is_mirror_symmetric(&self) -> bool {
+        self.position.x == 0.0 && self.left.is_the_same(&self.right)
+    }
 }
 
 /// Mirror a point or force in x = 0 (Eq. 4 with i = 1).

@@ -129,9 +129,9 @@ fn boundary_limit(
     }
 }
 
-/// Search W over `grid_rad` for the smallest refined F_h, then refine the angle by golden
-/// section between the grid neighbours of the minimum to `angle_tol_rad`. Directions done are
-/// reported to `progress`.
+/// Search W over `grid_rad` for the smallest refined F_h, then refine the angle between the grid
+/// neighbours of the minimum to `angle_tol_rad` by golden section.
+/// Directions done are reported to `progress`.
 pub fn weakest_direction(
     model: &StaticModel,
     grasp: &Grasp,
@@ -141,17 +141,7 @@ pub fn weakest_direction(
     progress: &dyn Progress,
 ) -> Option<WeakestDirection> {
     let f_h = |w: f64| hold_curve(model, grasp, w, opts).f_h_refined_n;
-    // The directions are independent: sweep them in parallel (order and values deterministic).
-    let task = progress.start("weakest direction", grid_rad.len() as u64);
-    let grid: Vec<(f64, f64)> = grid_rad
-        .par_iter()
-        .map(|&w| {
-            let r = (w, f_h(w));
-            task.inc(1);
-            r
-        })
-        .collect();
-    task.finish();
+    let grid = grid_f_h(&f_h, grasp, grid_rad, progress);
     let (i_min, &(w_min, f_min)) = grid
         .iter()
         .enumerate()
@@ -177,15 +167,7 @@ pub fn weakest_direction(
         (false, true) => std::f64::consts::PI - (std::f64::consts::PI - w_min) * 1e-3,
         (false, false) => w_min,
     };
-    let (mut w_best, mut f_best) = (w_min, f_min);
-    if hi > lo {
-        if let Some((w, negf)) = golden_max(|w| Some(-f_h(w)), lo, hi, angle_tol_rad) {
-            if -negf < f_best {
-                w_best = w;
-                f_best = -negf;
-            }
-        }
-    }
+    let (w_best, f_best) = refine_minimum(&f_h, (lo, hi), (w_min, f_min), angle_tol_rad);
     let scale = model.hand().force_scale_n();
     let at_boundary = boundary
         .as_ref()
@@ -204,6 +186,84 @@ pub fn weakest_direction(
         at_boundary,
         boundary,
     })
+}
+
+/// Refined F_h at each grid direction, the independent curves followed in parallel (order and
+/// values deterministic). When the grasp is its own mirror image (the object on the symmetry
+/// line, the two fingers alike), the pull along π − W is the mirror image of the pull along W and
+/// F_h(π − W) = F_h(W): a direction past 90° whose mirror is on the grid takes its value, and
+/// only W ≤ 90° is followed. (`tests/the_weakest_direction_is_a_limit.rs` checks the mirrored
+/// values against the curves themselves.)
+fn grid_f_h(
+    f_h: &(dyn Fn(f64) -> f64 + Sync),
+    grasp: &Grasp,
+    grid_rad: &[f64],
+    progress: &dyn Progress,
+) -> Vec<(f64, f64)> {
+    let pi = std::f64::consts::PI;
+    let mirror_of = |w: f64| -> Option<usize> {
+        if !grasp.state.is_mirror_symmetric() || w <= 0.5 * pi {
+            return None;
+        }
+        grid_rad
+            .iter()
+            .position(|&m| m <= 0.5 * pi && (m - (pi - w)).abs() <= 1e-12)
+    };
+    let mirrors: Vec<Option<usize>> = grid_rad.iter().map(|&w| mirror_of(w)).collect();
+    let own = mirrors.iter().filter(|m| m.is_none()).count();
+    let task = progress.start("weakest direction", own as u64);
+    let followed: Vec<Option<f64>> = grid_rad
+        .par_iter()
+        .zip(&mirrors)
+        .map(|(&w, m)| {
+            m.is_none().then(|| {
+                let f = f_h(w);
+                task.inc(1);
+                f
+            })
+        })
+        .collect();
+    task.finish();
+    grid_rad
+        .iter()
+        .zip(&mirrors)
+        .zip(&followed)
+        .map(|((&w, m), f)| match (m, f) {
+            (_, Some(f)) => (w, *f),
+            (Some(j), None) => (w, followed[*j].expect("a mirror direction is followed")),
+            (None, None) => unreachable!("every direction without a mirror is followed"),
+        })
+        .collect()
+}
+
+/// The smallest F_h in `(lo, hi)` below the grid's minimum `(w_min, f_min)`, to `tol_rad`, by
+/// golden section. F_h(W) is taken to be unimodal in the bracket, as golden section assumes; where
+/// the grid point is the bracket's end, one direction `tol_rad` inside then tells whether F_h
+/// falls away from it at all: if not, the grid point is the minimum, without a search that could
+/// only converge onto it.
+fn refine_minimum(
+    f_h: &dyn Fn(f64) -> f64,
+    (lo, hi): (f64, f64),
+    (w_min, f_min): (f64, f64),
+    tol_rad: f64,
+) -> (f64, f64) {
+    if hi - lo <= tol_rad {
+        return (w_min, f_min);
+    }
+    if w_min <= lo || w_min >= hi {
+        let inside = if w_min <= lo {
+            lo + tol_rad
+        } else {
+            hi - tol_rad
+        };
+        if f_h(inside) >= f_min {
+            return (w_min, f_min);
+        }
+    }
+    match golden_max(|w| Some(-f_h(w)), lo, hi, tol_rad) {
+        Some((w, negf)) if -negf < f_min => (w, -negf),
+        _ => (w_min, f_min),
+    }
 }
 
 /// The weakest-direction grid of an analysis: (0°, 180°) exclusive in its step (1° by default).
