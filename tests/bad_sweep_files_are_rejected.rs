@@ -136,3 +136,55 @@ fn an_invalid_base_scenario_is_reported_with_its_own_location() {
         "{err}"
     );
 }
+
+/// A sampled key and a `[sampling]` table with `method`, `samples` and `seed` (lines 2-8).
+fn sampled(method: &str, samples: &str, seed: &str) -> String {
+    format!(
+        "[[vary]]\nkey = \"hand.thickness_mm\"\nsample = {{ from = 8.0, to = 9.0 }}\n\
+         [sampling]\nmethod = {method:?}\nsamples = {samples}\nseed = {seed}\n"
+    )
+}
+
+#[test]
+fn an_unknown_sampling_method_lists_the_known_ones() {
+    assert_located(
+        "unknown-method",
+        &sampled("halton", "4", "1"),
+        "6:10: `sampling.method` = \"halton\"",
+        "must be one of \"latin_hypercube\", \"sobol\"",
+    );
+}
+
+#[test]
+fn a_sobol_sweep_beyond_the_sequence_or_its_seed_is_located() {
+    assert_located(
+        "sobol-too-long",
+        &sampled("sobol", "65537", "1"),
+        "7:11: `sampling.samples` = 65537",
+        "must be at most 65536 (2^16) with method = \"sobol\"",
+    );
+    assert_located(
+        "sobol-seed",
+        &sampled("sobol", "64", "4294967296"),
+        "8:8: `sampling.seed` = 4294967296",
+        "must be at most 4294967295 with method = \"sobol\"",
+    );
+    // Both at once: every problem is reported.
+    let (_, err) = rejected("sobol-both", &sampled("sobol", "65537", "-1"));
+    assert!(
+        err.contains("`sampling.samples`") && err.contains("`sampling.seed` = -1: must be >= 0"),
+        "{err}"
+    );
+    // The Latin hypercube has neither bound.
+    let dir = fresh_dir("sobol-lhs-long");
+    let file = dir.join("sweep.toml");
+    let text = format!(
+        "base = {:?}\n{}",
+        crate_file("scenarios/two_phalanx.toml"),
+        sampled("latin_hypercube", "65537", "4294967296")
+    );
+    std::fs::write(&file, text).unwrap();
+    let (code, out, err) = handrig(&["sweep", file.to_str().unwrap(), "--show-design", "65536"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("thickness_mm = "), "{out}");
+}

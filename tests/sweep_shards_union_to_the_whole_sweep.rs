@@ -19,7 +19,7 @@ sample = { from = 15.0, to = 30.0 }
 key = "hand.thickness_mm"      # the last design of each pulley radius is invalid
 values = [8.5, -2.0]
 [sampling]
-method = "latin_hypercube"
+method = "METHOD"
 samples = 2
 seed = 11
 "#;
@@ -35,11 +35,21 @@ fn sweep_cmd(sweep: &str, out: &str, extra: &[&str]) -> Command {
 
 #[test]
 fn four_shards_in_four_processes_union_to_the_unsharded_run() {
-    let dir = fresh_dir("sweep-shards");
+    shards_union_to_the_unsharded_run("latin_hypercube");
+}
+
+#[test]
+fn the_shards_of_a_sobol_sweep_union_to_the_unsharded_run() {
+    shards_union_to_the_unsharded_run("sobol");
+}
+
+fn shards_union_to_the_unsharded_run(method: &str) {
+    let dir = fresh_dir(&format!("sweep-shards-{method}"));
     let sweep = dir.join("sweep.toml");
     let text = format!(
-        "base = {:?}\n{BODY}",
-        crate_file("scenarios/two_phalanx.toml")
+        "base = {:?}\n{}",
+        crate_file("scenarios/two_phalanx.toml"),
+        BODY.replace("METHOD", method)
     );
     std::fs::write(&sweep, text).unwrap();
     let (sweep, out) = (sweep.to_str().unwrap(), dir.join("out"));

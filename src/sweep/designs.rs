@@ -1,6 +1,6 @@
 //! The designs of a sweep, in their deterministic order: the Cartesian product of the listed
-//! values and ranges (the first `[[vary]]` entry varying slowest), crossed with one Latin
-//! hypercube over the sampled keys. `design_id = p × S + s` for product index `p` and sample
+//! values and ranges (the first `[[vary]]` entry varying slowest), crossed with one set of
+//! sampled points over the sampled keys: a Latin hypercube or a scrambled Sobol sequence. `design_id = p × S + s` for product index `p` and sample
 //! index `s` of `S` samples. A design is computed from its id alone, so no list of designs is
 //! ever held in memory.
 
@@ -10,11 +10,98 @@ use crate::model::{Scenario, ScenarioError};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// The Latin hypercube's size and seed (`[sampling]`).
+/// How the sampled keys' points are drawn (`[sampling] method`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Method {
+    /// A seeded Latin hypercube: one point per 1/n stratum of each key.
+    LatinHypercube,
+    /// Burley's Owen-scrambled Sobol sequence, seeded: low discrepancy in every prefix of
+    /// 2^k points.
+    Sobol,
+}
+
+impl Method {
+    /// Every method, by its name in sweep files.
+    pub(super) const ALL: [(&'static str, Method); 2] = [
+        ("latin_hypercube", Method::LatinHypercube),
+        ("sobol", Method::Sobol),
+    ];
+
+    /// The method of a name in a sweep file.
+    pub(super) fn named(name: &str) -> Option<Method> {
+        Method::ALL
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, m)| *m)
+    }
+
+    /// The names, for messages: `"latin_hypercube", "sobol"`.
+    pub(super) fn names() -> String {
+        let n: Vec<String> = Method::ALL.iter().map(|(n, _)| format!("{n:?}")).collect();
+        n.join(", ")
+    }
+}
+
+/// The most samples of a Sobol sweep: `sobol_burley`'s sequence length, 2^16.
+pub(super) const SOBOL_MAX_SAMPLES: u64 = 1 << 16;
+
+/// The most sampled keys of a Sobol sweep: `sobol_burley`'s dimensions (256).
+pub(super) const SOBOL_MAX_DIMS: usize = sobol_burley::NUM_DIMENSIONS as usize;
+
+/// The sampling's method, size and seed (`[sampling]`).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Sampling {
+    pub(super) method: Method,
     pub(super) samples: u64,
     pub(super) seed: u64,
+}
+
+/// The sampled points, in the unit cube: the Latin hypercube's held, `[sample][sampled key]`;
+/// the Sobol sequence's computed when asked for (a call per coordinate).
+#[derive(Clone, Debug)]
+pub(super) enum Points {
+    /// A Latin hypercube of `dims` dimensions, row-major.
+    Lhs {
+        /// The sampled keys.
+        dims: usize,
+        /// `[sample × dims + dim]`.
+        values: Vec<f64>,
+    },
+    /// `sobol_burley::sample(s, dim, seed)`: f32 coordinates in [0, 1), exact in f64.
+    Sobol {
+        /// The scramble's seed.
+        seed: u32,
+    },
+}
+
+impl Points {
+    /// The points of a sampling over `dims` sampled keys (a validated sampling: a Sobol seed
+    /// that fits 32 bits, at most [`SOBOL_MAX_DIMS`] keys).
+    pub(super) fn of(sampling: Sampling, dims: usize) -> Points {
+        match sampling.method {
+            Method::LatinHypercube => Points::Lhs {
+                dims,
+                values: latin_hypercube(sampling.samples, dims, sampling.seed),
+            },
+            Method::Sobol => Points::Sobol {
+                seed: u32::try_from(sampling.seed).unwrap_or(u32::MAX),
+            },
+        }
+    }
+
+    /// Coordinate `dim` of sample `s`, in [0, 1).
+    pub(super) fn coordinate(&self, s: u64, dim: usize) -> f64 {
+        match self {
+            Points::Lhs { dims, values } => values[s as usize * dims + dim],
+            Points::Sobol { seed } => f64::from(sobol(s, dim, *seed)),
+        }
+    }
+}
+
+/// Coordinate `dim` of point `s` of the Sobol sequence scrambled with `seed` (s < 2^16, dim <
+/// 256: the validated sweep's bounds).
+pub(super) fn sobol(s: u64, dim: usize, seed: u32) -> f32 {
+    sobol_burley::sample(s as u32, dim as u32, seed)
 }
 
 /// How one input varies.
@@ -22,7 +109,7 @@ pub(super) struct Sampling {
 pub(super) enum Spec {
     /// Listed values, or a range's values.
     Values(Vec<f64>),
-    /// A coordinate of the Latin hypercube, scaled to `[from, to)`.
+    /// A coordinate of the sampled points, scaled to `[from, to)`.
     Sample {
         /// Lower end.
         from: f64,
@@ -147,8 +234,7 @@ impl Sweep {
 
     /// The value of each `[[vary]]` entry in design `id`.
     fn varied(&self, id: u64) -> Vec<f64> {
-        let dims = self.sampled_dims();
-        let (mut p, s) = (id / self.samples, (id % self.samples) as usize);
+        let (mut p, s) = (id / self.samples, id % self.samples);
         let mut out = vec![0.0; self.varies.len()];
         for (i, v) in self.varies.iter().enumerate().rev() {
             if let Spec::Values(x) = &v.spec {
@@ -160,7 +246,7 @@ impl Sweep {
         let mut m = 0;
         for (i, v) in self.varies.iter().enumerate() {
             if let Spec::Sample { from, to } = v.spec {
-                out[i] = from + (to - from) * self.lhs[s * dims + m];
+                out[i] = from + (to - from) * self.points.coordinate(s, m);
                 m += 1;
             }
         }

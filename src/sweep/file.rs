@@ -1,7 +1,9 @@
 //! The sweep file (TOML) and its validation into a [`Sweep`], every problem located like a
 //! scenario's: file, line, column, key, value and rule.
 
-use super::designs::{latin_hypercube, Sampling, Spec, Target, Vary};
+use super::designs::{
+    Method, Points, Sampling, Spec, Target, Vary, SOBOL_MAX_DIMS, SOBOL_MAX_SAMPLES,
+};
 use super::keys::ScenarioKey;
 use super::totals::{is_fraction, FixedTotal, RawFixedTotal};
 use super::{Sweep, SweepError};
@@ -197,14 +199,18 @@ impl Sweep {
             varies,
             totals,
             samples,
-            lhs: Vec::new(),
+            points: Points::Lhs {
+                dims: 0,
+                values: Vec::new(),
+            },
         };
         ck.limit(&raw, &sweep, max_designs);
         if !ck.problems.is_empty() {
             return Err(invalid(ck.problems));
         }
-        let seed = sampling.map_or(0, |s| s.seed);
-        sweep.lhs = latin_hypercube(samples, dims, seed);
+        if let Some(s) = sampling {
+            sweep.points = Points::of(s, dims);
+        }
         Ok(sweep)
     }
 }
@@ -240,26 +246,32 @@ impl Checker<'_> {
         out
     }
 
-    /// `[sampling]`: a Latin hypercube of at least one sample, a seed >= 0.
+    /// `[sampling]`: a known method, at least one sample, a seed >= 0; for Sobol at most
+    /// [`SOBOL_MAX_SAMPLES`] samples, a 32-bit seed and [`SOBOL_MAX_DIMS`] sampled keys.
     fn sampling(&mut self, raw: &RawSweep) -> Option<Sampling> {
-        let sampled = raw.vary.iter().find(|v| v.get_ref().sample.is_some());
+        let sampled: Vec<&Spanned<RawBox>> = (raw.vary.iter())
+            .filter_map(|v| v.get_ref().sample.as_ref())
+            .collect();
         let Some(s) = &raw.sampling else {
-            if let Some(v) = sampled {
-                let span = v.get_ref().sample.as_ref().unwrap().span();
+            if let Some(b) = sampled.first() {
                 self.push(
-                    span,
+                    b.span(),
                     "vary.sample",
-                    "needs a [sampling] table (method = \"latin_hypercube\", samples, seed)",
+                    format!(
+                        "needs a [sampling] table (method = {}, samples, seed)",
+                        Method::names().replace(", ", " or ")
+                    ),
                 );
             }
             return None;
         };
         let s = s.get_ref();
-        if s.method.get_ref() != "latin_hypercube" {
+        let method = Method::named(s.method.get_ref());
+        if method.is_none() {
             self.push(
                 s.method.span(),
                 "sampling.method",
-                "must be \"latin_hypercube\" (Sobol sequences are not implemented yet)",
+                format!("must be one of {}", Method::names()),
             );
         }
         let samples = *s.samples.get_ref();
@@ -270,7 +282,10 @@ impl Checker<'_> {
         if seed < 0 {
             self.push(s.seed.span(), "sampling.seed", "must be >= 0");
         }
-        if sampled.is_none() {
+        if method == Some(Method::Sobol) {
+            self.sobol_bounds(s, &sampled);
+        }
+        if sampled.is_empty() {
             let span = raw.sampling.as_ref().unwrap().span();
             self.push(
                 span,
@@ -279,9 +294,38 @@ impl Checker<'_> {
             );
         }
         Some(Sampling {
+            method: method.unwrap_or(Method::LatinHypercube),
             samples: samples.max(1) as u64,
             seed: seed.max(0) as u64,
         })
+    }
+
+    /// The Sobol sequence's bounds: 2^16 samples, a 32-bit seed, 256 sampled keys.
+    fn sobol_bounds(&mut self, s: &RawSampling, sampled: &[&Spanned<RawBox>]) {
+        if *s.samples.get_ref() > SOBOL_MAX_SAMPLES as i64 {
+            self.push(
+                s.samples.span(),
+                "sampling.samples",
+                format!("must be at most {SOBOL_MAX_SAMPLES} (2^16) with method = \"sobol\": the length of its sequence; cross a listed key with it for more designs, or use \"latin_hypercube\""),
+            );
+        }
+        if *s.seed.get_ref() > i64::from(u32::MAX) {
+            self.push(
+                s.seed.span(),
+                "sampling.seed",
+                format!(
+                    "must be at most {} with method = \"sobol\" (its seed has 32 bits)",
+                    u32::MAX
+                ),
+            );
+        }
+        if let Some(b) = sampled.get(SOBOL_MAX_DIMS) {
+            self.push(
+                b.span(),
+                "vary.sample",
+                format!("is sampled key {} of {}: method = \"sobol\" samples at most {SOBOL_MAX_DIMS} keys (its dimensions)", SOBOL_MAX_DIMS + 1, sampled.len()),
+            );
+        }
     }
 
     /// The design count against the limit.

@@ -82,10 +82,10 @@ pub struct Sweep {
     pub weakest: bool,
     varies: Vec<Vary>,
     totals: Vec<FixedTotal>,
-    /// The Latin hypercube's samples (1 without sampled keys).
+    /// The samples of the sampled keys (1 without sampled keys).
     samples: u64,
-    /// The hypercube, `[sample][sampled key]` in the unit cube.
-    lhs: Vec<f64>,
+    /// The sampled points in the unit cube (Latin hypercube or Sobol).
+    points: designs::Points,
 }
 
 /// A sweep that cannot be read, is invalid, or whose output cannot be written.
