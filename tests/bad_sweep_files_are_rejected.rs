@@ -56,7 +56,7 @@ fn a_key_that_is_not_in_the_scenario_format_is_located() {
         "no-such-key",
         "[[vary]]\nkey = \"hand.finger_colour\"\nvalues = [1.0]\n",
         "3:7: `vary[0].key` = \"hand.finger_colour\"",
-        "is not a numeric key of the scenario format",
+        "is not a key of the scenario format that a sweep can vary",
     );
     assert_located(
         "index-out-of-range",

@@ -8,7 +8,7 @@
 mod common;
 
 use common::crate_file;
-use handrig::sweep::{Sweep, DESIGN_LIMIT};
+use handrig::sweep::{Input, Sweep, DESIGN_LIMIT};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use std::path::Path;
 
@@ -36,8 +36,11 @@ fn sweep(method: &str, samples: u64, seed: u64, extra: &str) -> Sweep {
         .unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn number(x: &f64) -> f64 {
-    *x
+fn number(x: &Input) -> f64 {
+    match x {
+        Input::Number(x) => *x,
+        other => panic!("a number, not {other:?}"),
+    }
 }
 
 /// The unit coordinates of every design: `[design][key]`.

@@ -192,11 +192,11 @@ fn a_fixed_total_keeps_its_sum_while_the_split_varies() {
 #[test]
 fn the_shipped_ratio_split_sweep_holds_the_paper_hand_as_design_39() {
     use handrig::statics::{analyse, StaticRequest};
-    use handrig::sweep::{Status, Sweep, DESIGN_LIMIT};
+    use handrig::sweep::{Input, Status, Sweep, DESIGN_LIMIT};
     let file = crate_file("sweeps/two_phalanx_ratio_split.toml");
     let sweep = Sweep::from_file(Path::new(&file), DESIGN_LIMIT).expect("a valid sweep");
     assert_eq!(sweep.design_count(), 81);
-    assert_eq!(sweep.inputs(39), [0.5, 5.0, 80.0, 80.0]);
+    assert_eq!(sweep.inputs(39), [0.5, 5.0, 80.0, 80.0].map(Input::Number));
     let row = sweep.evaluate(39);
     assert_eq!(row.status, Status::Ok);
     let m = row.metrics.expect("numbers");
@@ -219,19 +219,23 @@ fn the_shipped_ratio_split_sweep_holds_the_paper_hand_as_design_39() {
 
 #[test]
 fn the_shipped_three_phalanx_sweep_holds_the_eq20_ratios_as_design_53() {
-    use handrig::sweep::{Sweep, DESIGN_LIMIT};
+    use handrig::sweep::{Input, Sweep, DESIGN_LIMIT};
     let file = crate_file("sweeps/three_phalanx_ratios.toml");
     let sweep = Sweep::from_file(Path::new(&file), DESIGN_LIMIT).expect("a valid sweep");
     assert_eq!(sweep.design_count(), 100);
     // Eq. 20 with three equal phalanges: R_2 = 2/3, R_3 = 1/3 of r_1 = 10 mm, as the base has them.
     let base = sweep.base_inputs();
-    assert_eq!(base, [Some(20.0 / 3.0), Some(10.0 / 3.0)]);
+    assert_eq!(
+        base,
+        [Some(20.0 / 3.0), Some(10.0 / 3.0)].map(|x| x.map(Input::Number))
+    );
     let design = sweep.inputs(53);
     for (d, b) in design.iter().zip(&base) {
-        assert!(
-            (d - b.unwrap()).abs() < 1e-12,
-            "{design:?} against {base:?}"
+        let (d, b) = (
+            d.as_f64().unwrap(),
+            b.as_ref().and_then(Input::as_f64).unwrap(),
         );
+        assert!((d - b).abs() < 1e-12, "{design:?} against {base:?}");
     }
 }
 

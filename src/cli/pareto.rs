@@ -37,10 +37,10 @@ pub struct FrontOptions {
     /// (`min:hand.phalanx_lengths_mm`, the total finger length). Repeatable.
     #[arg(long, value_name = "min|max:COLUMN")]
     objective: Vec<String>,
-    /// The metric maps' x column [default: the sweep's first input].
+    /// The metric maps' x column, numeric [default: the sweep's first numeric input].
     #[arg(long, value_name = "COLUMN")]
     map_x: Option<String>,
-    /// The metric maps' y column [default: the sweep's second input].
+    /// The metric maps' y column, numeric [default: the sweep's second numeric input].
     #[arg(long, value_name = "COLUMN")]
     map_y: Option<String>,
     /// Write no figures.
@@ -70,7 +70,8 @@ fn map_axes(t: &SweepTable, o: &FrontOptions) -> Result<Option<(String, String)>
             Ok(Some((x.clone(), y.clone())))
         }
         (None, None) => {
-            Ok((t.inputs.len() >= 2).then(|| (t.inputs[0].clone(), t.inputs[1].clone())))
+            let numeric: Vec<&String> = t.inputs.iter().filter(|c| t.column(c).is_some()).collect();
+            Ok((numeric.len() >= 2).then(|| (numeric[0].clone(), numeric[1].clone())))
         }
         _ => bail!("--map-x and --map-y go together: give both or neither"),
     }
@@ -183,11 +184,7 @@ fn print_front(t: &SweepTable, f: &Front) {
     let mut rows: Vec<Vec<String>> = vec![head];
     for (k, &r) in f.rows.iter().enumerate().take(PRINTED_ROWS) {
         let mut row = vec![t.design_id[r].to_string()];
-        row.extend(
-            t.inputs
-                .iter()
-                .map(|c| cell(t.values[t.column(c).unwrap_or(0)][r])),
-        );
+        row.extend(t.inputs.iter().map(|c| t.cell(c, r)));
         row.extend(f.values[k].iter().map(|x| cell(*x)));
         rows.push(row);
     }

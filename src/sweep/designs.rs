@@ -4,11 +4,12 @@
 //! index `s` of `S` samples. A design is computed from its id alone, so no list of designs is
 //! ever held in memory.
 
-use super::keys::ScenarioKey;
+use super::keys::{Input, Kind, ScenarioKey};
 use super::Sweep;
 use crate::model::{Scenario, ScenarioError};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use toml_edit::Item;
 
 /// How the sampled keys' points are drawn (`[sampling] method`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -107,8 +108,8 @@ pub(super) fn sobol(s: u64, dim: usize, seed: u32) -> f32 {
 /// How one input varies.
 #[derive(Clone, Debug)]
 pub(super) enum Spec {
-    /// Listed values, or a range's values.
-    Values(Vec<f64>),
+    /// Listed values (numbers, names or flags, as the key takes), or a range's values.
+    Values(Vec<Input>),
     /// A coordinate of the sampled points, scaled to `[from, to)`.
     Sample {
         /// Lower end.
@@ -119,13 +120,14 @@ pub(super) enum Spec {
 }
 
 impl Spec {
-    /// The least and greatest value.
+    /// The least and greatest number (infinite without numbers).
     pub(super) fn bounds(&self) -> (f64, f64) {
         match self {
             Spec::Values(v) => v
                 .iter()
+                .filter_map(Input::as_f64)
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-                    (lo.min(*x), hi.max(*x))
+                    (lo.min(x), hi.max(x))
                 }),
             Spec::Sample { from, to } => (*from, *to),
         }
@@ -222,6 +224,21 @@ impl Sweep {
             .count()
     }
 
+    /// What values each input column takes, in [`Sweep::input_columns`] order: a fraction's and
+    /// a fixed total's are numbers.
+    pub fn input_kinds(&self) -> Vec<Kind> {
+        let mut kinds: Vec<Kind> = (self.varies.iter())
+            .map(|v| match &v.target {
+                Target::Scenario(k) => k.kind(),
+                Target::Fraction(_) => Kind::Number,
+            })
+            .collect();
+        for t in &self.totals {
+            kinds.extend(t.derived().map(|_| Kind::Number));
+        }
+        kinds
+    }
+
     /// The names of the input columns: the `[[vary]]` keys in file order, then the keys the
     /// fixed totals derive (a fraction's first key, the remainder).
     pub fn input_columns(&self) -> Vec<String> {
@@ -233,20 +250,20 @@ impl Sweep {
     }
 
     /// The value of each `[[vary]]` entry in design `id`.
-    fn varied(&self, id: u64) -> Vec<f64> {
+    fn varied(&self, id: u64) -> Vec<Input> {
         let (mut p, s) = (id / self.samples, id % self.samples);
-        let mut out = vec![0.0; self.varies.len()];
+        let mut out = vec![Input::Number(0.0); self.varies.len()];
         for (i, v) in self.varies.iter().enumerate().rev() {
             if let Spec::Values(x) = &v.spec {
                 let n = x.len() as u64;
-                out[i] = x[(p % n) as usize];
+                out[i] = x[(p % n) as usize].clone();
                 p /= n;
             }
         }
         let mut m = 0;
         for (i, v) in self.varies.iter().enumerate() {
             if let Spec::Sample { from, to } = v.spec {
-                out[i] = from + (to - from) * self.points.coordinate(s, m);
+                out[i] = Input::Number(from + (to - from) * self.points.coordinate(s, m));
                 m += 1;
             }
         }
@@ -254,26 +271,31 @@ impl Sweep {
     }
 
     /// Design `id`'s inputs (in [`Sweep::input_columns`] order) and the scenario keys it sets.
-    pub(super) fn design(&self, id: u64) -> (Vec<f64>, Vec<(ScenarioKey, f64)>) {
+    pub(super) fn design(&self, id: u64) -> (Vec<Input>, Vec<(ScenarioKey, Input)>) {
         let varied = self.varied(id);
         let mut inputs = varied.clone();
-        let mut edits: Vec<(ScenarioKey, f64)> = Vec::new();
+        let mut edits: Vec<(ScenarioKey, Input)> = Vec::new();
         for (v, x) in self.varies.iter().zip(&varied) {
             if let Target::Scenario(k) = &v.target {
-                edits.push((k.clone(), *x));
+                edits.push((k.clone(), x.clone()));
             }
         }
         for (t_index, t) in self.totals.iter().enumerate() {
             let fraction = self.varies.iter().zip(&varied).find_map(|(v, x)| {
-                matches!(v.target, Target::Fraction(i) if i == t_index).then_some(*x)
+                matches!(v.target, Target::Fraction(i) if i == t_index)
+                    .then(|| x.as_f64())
+                    .flatten()
             });
             let parts = t.parts(fraction, |k| {
-                edits.iter().find(|(e, _)| e == k).map(|(_, x)| *x)
+                edits
+                    .iter()
+                    .find(|(e, _)| e == k)
+                    .and_then(|(_, x)| x.as_f64())
             });
             for (k, x) in t.keys.iter().zip(parts) {
                 if t.derives(k) {
-                    inputs.push(x);
-                    edits.push((k.clone(), x));
+                    inputs.push(Input::Number(x));
+                    edits.push((k.clone(), Input::Number(x)));
                 }
             }
         }
@@ -283,43 +305,52 @@ impl Sweep {
     /// The base scenario's own value of each input, in [`Sweep::input_columns`] order: a key's
     /// value in the base, a fraction's `keys[0] / total` (the base need not be one of the
     /// designs; `None` where the base has no such value).
-    pub fn base_inputs(&self) -> Vec<Option<f64>> {
-        let mut out: Vec<Option<f64>> = self
+    pub fn base_inputs(&self) -> Vec<Option<Input>> {
+        let mut out: Vec<Option<Input>> = self
             .varies
             .iter()
             .map(|v| match &v.target {
-                Target::Scenario(k) => k.get(&self.base_doc),
+                Target::Scenario(k) => k.get_input(&self.base_doc),
                 Target::Fraction(i) => {
                     let t = &self.totals[*i];
-                    t.base.first().map(|b| b / t.total)
+                    t.base.first().map(|b| Input::Number(b / t.total))
                 }
             })
             .collect();
         for t in &self.totals {
-            out.extend(t.derived().map(|k| k.get(&self.base_doc)));
+            out.extend(t.derived().map(|k| k.get_input(&self.base_doc)));
         }
         out
     }
 
-    /// The base scenario's value of a scenario key written as in a sweep file (e.g.
-    /// `hand.phalanx_lengths_mm[1]`); `None` for an unknown key.
+    /// The base scenario's number of a scenario key written as in a sweep file (e.g.
+    /// `hand.phalanx_lengths_mm[1]`); `None` for an unknown key or one that is not a number.
     pub fn base_value(&self, key: &str) -> Option<f64> {
         let k = ScenarioKey::parse(key, self.base.hand.phalanges()).ok()?;
         k.get(&self.base_doc)
     }
 
     /// The values of design `id`'s inputs, in [`Sweep::input_columns`] order.
-    pub fn inputs(&self, id: u64) -> Vec<f64> {
+    pub fn inputs(&self, id: u64) -> Vec<Input> {
         self.design(id).0
     }
 
     /// Design `id` as a scenario file: the base scenario's text with the design's keys set (its
-    /// comments and layout kept) and `-design-<id>` appended to its name.
+    /// comments and layout kept) and `-design-<id>` appended to its name. A design that sets
+    /// `hand.actuation` to other than `"elastic_cable"` has no `hand.cable_stiffness_n_per_mm`
+    /// (the key is used only with the elastic cable).
     pub fn scenario_text(&self, id: u64) -> String {
         let mut doc = self.base_doc.clone();
         let n = self.base.hand.phalanges();
-        for (k, x) in self.design(id).1 {
+        let edits = self.design(id).1;
+        for (k, x) in &edits {
             k.set(&mut doc, x, n);
+        }
+        let elastic = Input::Text("elastic_cable".into());
+        if edits.iter().any(|(k, x)| k.is_actuation() && *x != elastic) {
+            if let Some(hand) = doc.get_mut("hand").and_then(Item::as_table_like_mut) {
+                hand.remove("cable_stiffness_n_per_mm");
+            }
         }
         let name = format!("{}-design-{id}", self.base.name);
         match doc.get_mut("name").and_then(toml_edit::Item::as_value_mut) {

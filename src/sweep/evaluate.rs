@@ -134,7 +134,7 @@ pub struct DesignResult {
     /// The design's index in the sweep's deterministic order.
     pub design_id: u64,
     /// Its inputs, in [`Sweep::input_columns`] order.
-    pub inputs: Vec<f64>,
+    pub inputs: Vec<super::Input>,
     /// The numbers; `None` when the design is invalid or panicked.
     pub metrics: Option<DesignMetrics>,
     /// What became of it.

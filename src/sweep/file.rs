@@ -4,7 +4,7 @@
 use super::designs::{
     Method, Points, Sampling, Spec, Target, Vary, SOBOL_MAX_DIMS, SOBOL_MAX_SAMPLES,
 };
-use super::keys::ScenarioKey;
+use super::keys::{Input, Kind, ScenarioKey};
 use super::totals::{is_fraction, FixedTotal, RawFixedTotal};
 use super::{Sweep, SweepError};
 use crate::model::{format_angle, problem_at, syntax_problem, Problem, Scenario, ScenarioError};
@@ -45,7 +45,7 @@ struct RawSampling {
 #[serde(deny_unknown_fields)]
 struct RawVary {
     key: Spanned<String>,
-    values: Option<Numbers>,
+    values: Option<Spanned<Vec<Spanned<toml::Value>>>>,
     range: Option<Spanned<RawRange>>,
     sample: Option<Spanned<RawBox>>,
 }
@@ -177,6 +177,7 @@ impl Sweep {
         let totals = ck.fixed_totals(&raw.fixed_total, &base_doc, n);
         let sampling = ck.sampling(&raw);
         let varies = ck.varies(&raw.vary, &totals, &base, n);
+        ck.elastic_needs_stiffness(&raw.vary, &base_doc);
         if ck.problems.is_empty() {
             ck.totals_fit(&raw.fixed_total, &totals, &varies);
         }
@@ -367,7 +368,7 @@ impl Checker<'_> {
             {
                 Some(t) => Some(Target::Fraction(t)),
                 None => match ScenarioKey::parse(&name, n) {
-                    Ok(k) => self.scenario_target(k, v, totals, base, &at),
+                    Ok(k) => self.scenario_target(k, (v, raw), totals, base, &at),
                     Err(rule) => {
                         self.push(v.key.span(), &at, rule);
                         None
@@ -377,7 +378,11 @@ impl Checker<'_> {
             if out.iter().any(|o| o.column == name) {
                 self.push(v.key.span(), &at, "is varied twice");
             }
-            let spec = self.spec(v, i);
+            let kind = target.as_ref().map(|t| match t {
+                Target::Scenario(k) => (k.kind(), k.to_string()),
+                Target::Fraction(_) => (Kind::Number, name.clone()),
+            });
+            let spec = self.spec(v, i, kind);
             if let (Some(target), Some(spec)) = (target, spec) {
                 if let Target::Fraction(_) = target {
                     self.fraction_in_unit(&spec, v, i);
@@ -397,7 +402,7 @@ impl Checker<'_> {
     fn scenario_target(
         &mut self,
         k: ScenarioKey,
-        v: &RawVary,
+        (v, raw): (&RawVary, &[Spanned<RawVary>]),
         totals: &[FixedTotal],
         base: &Scenario,
         at: &str,
@@ -417,15 +422,16 @@ impl Checker<'_> {
             base.hand.actuation,
             crate::model::Actuation::ElasticCable { .. }
         );
-        if k.is_cable_stiffness() && !elastic {
-            self.push(v.key.span(), at, "is used only with actuation = \"elastic_cable\": the base scenario has another actuation");
+        if k.is_cable_stiffness() && !elastic && !elastic_varied(raw) {
+            self.push(v.key.span(), at, "is used only with actuation = \"elastic_cable\": the base scenario has another actuation (vary hand.actuation with \"elastic_cable\" among its values, or change the base)");
             return None;
         }
         Some(Target::Scenario(k))
     }
 
-    /// Exactly one of `values`, `range` and `sample`, each valid.
-    fn spec(&mut self, v: &RawVary, i: usize) -> Option<Spec> {
+    /// Exactly one of `values`, `range` and `sample`, each valid for the key's `kind` (with its
+    /// name; `None` for a key that is not known): a range and a sample only of numbers.
+    fn spec(&mut self, v: &RawVary, i: usize, kind: Option<(Kind, String)>) -> Option<Spec> {
         let given = [v.values.is_some(), v.range.is_some(), v.sample.is_some()];
         if given.iter().filter(|g| **g).count() != 1 {
             self.push(
@@ -436,17 +442,20 @@ impl Checker<'_> {
             return None;
         }
         if let Some(list) = &v.values {
-            let key = format!("vary[{i}].values");
-            if list.get_ref().is_empty() {
-                self.push(list.span(), &key, "must list at least one value");
-            }
-            let xs: Vec<f64> = list
-                .get_ref()
-                .iter()
-                .enumerate()
-                .map(|(j, x)| self.finite(x, &format!("{key}[{j}]")))
-                .collect();
-            return Some(Spec::Values(xs));
+            return Some(self.values(list, i, kind.as_ref()));
+        }
+        if let Some((k @ (Kind::Text(_) | Kind::Bool), name)) = &kind {
+            let (what, span) = match (&v.range, &v.sample) {
+                (Some(r), _) => ("range", r.span()),
+                (_, Some(b)) => ("sample", b.span()),
+                _ => return None,
+            };
+            self.push(
+                span,
+                &format!("vary[{i}].{what}"),
+                format!("`{name}` is not a number: list its values with `values = [...]` ({}); only numeric keys take a range or a sample", k.allowed()),
+            );
+            return None;
         }
         if let Some(r) = &v.range {
             return self.range(r, i);
@@ -465,6 +474,58 @@ impl Checker<'_> {
             );
         }
         Some(Spec::Sample { from, to })
+    }
+
+    /// `values = [...]`: at least one, each of the key's kind (a finite number, one of its
+    /// names, true or false).
+    fn values(
+        &mut self,
+        list: &Spanned<Vec<Spanned<toml::Value>>>,
+        i: usize,
+        kind: Option<&(Kind, String)>,
+    ) -> Spec {
+        let key = format!("vary[{i}].values");
+        if list.get_ref().is_empty() {
+            self.push(list.span(), &key, "must list at least one value");
+        }
+        let mut out = Vec::new();
+        for (j, x) in list.get_ref().iter().enumerate() {
+            let at = format!("{key}[{j}]");
+            let value = match x.get_ref() {
+                toml::Value::Float(f) => Some(Input::Number(*f)),
+                toml::Value::Integer(n) => Some(Input::Number(*n as f64)),
+                toml::Value::String(t) => Some(Input::Text(t.clone())),
+                toml::Value::Boolean(b) => Some(Input::Bool(*b)),
+                _ => None,
+            };
+            let fits = match (&value, kind) {
+                (None, _) => false,
+                (_, None) => true,
+                (Some(Input::Number(f)), Some((Kind::Number, _))) => {
+                    if !f.is_finite() {
+                        self.push(x.span(), &at, "must be a finite number");
+                    }
+                    true
+                }
+                (Some(Input::Text(t)), Some((Kind::Text(names), _))) => names.contains(&t.as_str()),
+                (Some(Input::Bool(_)), Some((Kind::Bool, _))) => true,
+                _ => false,
+            };
+            match (fits, kind) {
+                (true, _) => out.push(value.expect("a value fits")),
+                (false, Some((k, name))) => {
+                    self.push(
+                        x.span(),
+                        &at,
+                        format!("must be {} (the values of `{name}`)", k.allowed()),
+                    );
+                }
+                (false, None) => {
+                    self.push(x.span(), &at, "must be a number, a string or a boolean");
+                }
+            }
+        }
+        Spec::Values(out)
     }
 
     /// `range = {from, to, steps}`: from < to, at least 2 steps (from and to included).
@@ -503,6 +564,7 @@ impl Checker<'_> {
                     k if k + 1 == steps => to,
                     k => from + (to - from) * k as f64 / (steps - 1) as f64,
                 })
+                .map(Input::Number)
                 .collect(),
         ))
     }
@@ -518,4 +580,50 @@ impl Checker<'_> {
             );
         }
     }
+}
+
+impl Checker<'_> {
+    /// A design with `hand.actuation = "elastic_cable"` needs the cable's stiffness: from the
+    /// base scenario or a `[[vary]]` entry.
+    fn elastic_needs_stiffness(&mut self, raw: &[Spanned<RawVary>], base: &toml_edit::DocumentMut) {
+        let stiffness = "cable_stiffness_n_per_mm";
+        let in_base = base
+            .get("hand")
+            .and_then(|h| h.as_table_like())
+            .is_some_and(|h| h.contains_key(stiffness));
+        let key = format!("hand.{stiffness}");
+        if in_base || raw.iter().any(|v| *v.get_ref().key.get_ref() == key) {
+            return;
+        }
+        for (i, v) in raw.iter().enumerate() {
+            let v = v.get_ref();
+            let Some(list) = v
+                .values
+                .as_ref()
+                .filter(|_| v.key.get_ref() == "hand.actuation")
+            else {
+                continue;
+            };
+            for (j, x) in list.get_ref().iter().enumerate() {
+                if x.get_ref().as_str() == Some("elastic_cable") {
+                    self.push(
+                        x.span(),
+                        &format!("vary[{i}].values[{j}]"),
+                        format!("needs `{key}`: the base scenario has none; add it to the base or vary it"),
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// Whether a `[[vary]]` entry sets `hand.actuation` to `"elastic_cable"` in some design.
+fn elastic_varied(raw: &[Spanned<RawVary>]) -> bool {
+    raw.iter().any(|v| {
+        let v = v.get_ref();
+        v.key.get_ref() == "hand.actuation"
+            && v.values.as_ref().is_some_and(|list| {
+                (list.get_ref().iter()).any(|x| x.get_ref().as_str() == Some("elastic_cable"))
+            })
+    })
 }

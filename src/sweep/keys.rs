@@ -2,10 +2,83 @@
 //!
 //! A key is written as in the scenario file, dotted, with list elements by their 0-based index:
 //! `hand.thickness_mm`, `hand.pulley_radii_mm[1]`, `hand.joint_limits_deg[0][1]` (joint 1's
-//! upper stop). Only numeric keys that change the static model's numbers can vary.
+//! upper stop). Only keys that change the static model's numbers can vary: the numeric keys, and
+//! two of other types, `hand.actuation` (a name) and `hand.fingertip_corner` (true or false).
 
 use crate::model::Joint;
 use toml_edit::{Array, DocumentMut, Item, Value};
+
+/// The value a key takes in a design: a number (in the key's unit), a name or a flag.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[serde(untagged)]
+pub enum Input {
+    /// A number, in the unit the key's name gives (`_mm`, `_deg`, ...).
+    Number(f64),
+    /// A name, e.g. `hand.actuation = "locked"`.
+    Text(String),
+    /// A flag, e.g. `hand.fingertip_corner = true`.
+    Bool(bool),
+}
+
+impl Input {
+    /// The number, if it is one.
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            Input::Number(x) => Some(*x),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Input {
+    /// As in the CSV: a number exactly (`{:?}`), a name as it is, `true` or `false`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Input::Number(x) => write!(f, "{x:?}"),
+            Input::Text(t) => f.write_str(t),
+            Input::Bool(b) => write!(f, "{b}"),
+        }
+    }
+}
+
+/// What values a key takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kind {
+    /// Numbers.
+    Number,
+    /// One of these names.
+    Text(&'static [&'static str]),
+    /// `true` or `false`.
+    Bool,
+}
+
+impl Kind {
+    /// The values allowed, for messages: `a number`, `one of "a", "b"`, `true or false`.
+    pub fn allowed(&self) -> String {
+        match self {
+            Kind::Number => "a number".into(),
+            Kind::Text(names) => {
+                let n: Vec<String> = names.iter().map(|n| format!("{n:?}")).collect();
+                format!("one of {}", n.join(", "))
+            }
+            Kind::Bool => "true or false".into(),
+        }
+    }
+}
+
+/// The actuations of the scenario format (`hand.actuation`).
+pub const ACTUATIONS: [&str; 3] = ["constant_tension", "elastic_cable", "locked"];
+
+/// The keys a sweep can vary that are not numbers: (table, name, kind, the format's default).
+const CHOICE_KEYS: [(&str, &str, Kind, &str); 2] = [
+    (
+        "hand",
+        "actuation",
+        Kind::Text(&ACTUATIONS),
+        "constant_tension",
+    ),
+    ("hand", "fingertip_corner", Kind::Bool, "false"),
+];
 
 /// How a key's value is laid out in the scenario file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -55,12 +128,13 @@ const NOT_SWEPT: [(&str, &str); 4] = [
     ),
 ];
 
-/// A numeric scenario key a sweep sets.
+/// A scenario key a sweep sets.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct ScenarioKey {
     table: &'static str,
     name: &'static str,
     shape: Shape,
+    kind: Kind,
     /// The joint, for per-joint keys.
     joint: Option<usize>,
     /// 0 (min) or 1 (max), for the stops.
@@ -89,6 +163,11 @@ fn known_keys() -> String {
             Shape::PerJoint => format!("{t}.{n}[j]"),
             Shape::PerJointPair => format!("{t}.{n}[j][0|1]"),
         })
+        .chain(
+            CHOICE_KEYS
+                .iter()
+                .map(|(t, n, k, _)| format!("{t}.{n} ({})", k.allowed())),
+        )
         .collect();
     names.join(", ")
 }
@@ -116,10 +195,18 @@ impl ScenarioKey {
         {
             return Err(format!("cannot vary in a sweep: {why}"));
         }
-        let Some(&(table, name, shape)) = KEYS.iter().find(|(t, n, _)| path == format!("{t}.{n}"))
-        else {
+        let found = KEYS
+            .iter()
+            .map(|&(t, n, s)| (t, n, s, Kind::Number))
+            .chain(
+                CHOICE_KEYS
+                    .iter()
+                    .map(|&(t, n, k, _)| (t, n, Shape::Scalar, k)),
+            )
+            .find(|(t, n, _, _)| path == format!("{t}.{n}"));
+        let Some((table, name, shape, kind)) = found else {
             return Err(format!(
-                "is not a numeric key of the scenario format; a sweep can vary {}",
+                "is not a key of the scenario format that a sweep can vary; a sweep can vary {}",
                 known_keys()
             ));
         };
@@ -131,7 +218,7 @@ impl ScenarioKey {
         };
         if idx.len() != wanted {
             return Err(match shape {
-                Shape::Scalar => "is a single number: it takes no index".to_string(),
+                Shape::Scalar => "is a single value: it takes no index".to_string(),
                 Shape::PerJoint => format!("is a list per joint: name one element, {path}[j]"),
                 Shape::PerJointPair => {
                     format!(
@@ -153,6 +240,7 @@ impl ScenarioKey {
             table,
             name,
             shape,
+            kind,
             joint: idx.first().copied(),
             end: idx.get(1).copied(),
         })
@@ -171,22 +259,59 @@ impl ScenarioKey {
         self.name == "cable_stiffness_n_per_mm"
     }
 
-    /// The key's value in `doc`, with the scenario format's defaults for absent joint lists.
+    /// Whether this is `hand.actuation`.
+    pub fn is_actuation(&self) -> bool {
+        self.name == "actuation"
+    }
+
+    /// The values the key takes.
+    pub fn kind(&self) -> Kind {
+        self.kind
+    }
+
+    /// The key's number in `doc`, with the scenario format's defaults for absent joint lists;
+    /// `None` for a key that is not a number.
     pub fn get(&self, doc: &DocumentMut) -> Option<f64> {
+        self.get_input(doc)?.as_f64()
+    }
+
+    /// The key's value in `doc`, with the scenario format's defaults for absent joint lists,
+    /// actuation (constant tension) and fingertip corner (false).
+    pub fn get_input(&self, doc: &DocumentMut) -> Option<Input> {
         let item = doc.get(self.table)?.as_table_like()?.get(self.name);
         let Some(item) = item else {
-            return self.joint.map(|j| default_element(self.name, j, self.end));
+            return match self.kind {
+                Kind::Number => self
+                    .joint
+                    .map(|j| Input::Number(default_element(self.name, j, self.end))),
+                _ => CHOICE_KEYS
+                    .iter()
+                    .find(|(_, n, _, _)| *n == self.name)
+                    .map(|(_, _, k, d)| match k {
+                        Kind::Bool => Input::Bool(*d == "true"),
+                        _ => Input::Text(d.to_string()),
+                    }),
+            };
         };
         let mut v = item.as_value()?;
         for i in [self.joint, self.end].into_iter().flatten() {
             v = v.as_array()?.get(i)?;
         }
-        number(v)
+        match self.kind {
+            Kind::Number => number(v).map(Input::Number),
+            Kind::Text(_) => v.as_str().map(|t| Input::Text(t.to_string())),
+            Kind::Bool => v.as_bool().map(Input::Bool),
+        }
     }
 
     /// Set the key to `x` in `doc` (a scenario of `phalanges` phalanges), keeping the comments
     /// and layout; absent tables and joint lists are added with their defaults.
-    pub fn set(&self, doc: &mut DocumentMut, x: f64, phalanges: usize) {
+    pub fn set(&self, doc: &mut DocumentMut, x: &Input, phalanges: usize) {
+        let value = |x: &Input| match x {
+            Input::Number(x) => Value::from(*x),
+            Input::Text(t) => Value::from(t.as_str()),
+            Input::Bool(b) => Value::from(*b),
+        };
         let table = doc
             .entry(self.table)
             .or_insert_with(toml_edit::table)
@@ -196,11 +321,11 @@ impl ScenarioKey {
             match table.get_mut(self.name).and_then(Item::as_value_mut) {
                 Some(v) => {
                     let decor = v.decor().clone();
-                    *v = Value::from(x);
+                    *v = value(x);
                     *v.decor_mut() = decor;
                 }
                 None => {
-                    table.insert(self.name, toml_edit::value(x));
+                    table.insert(self.name, Item::Value(value(x)));
                 }
             }
             return;
@@ -213,6 +338,7 @@ impl ScenarioKey {
             .and_then(Item::as_value_mut)
             .and_then(Value::as_array_mut)
             .expect("a per-joint key is a list (the base was validated)");
+        let x = value(x);
         match self.end {
             None => {
                 list.replace(j, x);
@@ -280,7 +406,10 @@ mod tests {
         assert!(ScenarioKey::parse("hand.thickness_mm[0]", 2).is_err());
         assert!(ScenarioKey::parse("hand.finger_colour", 2)
             .unwrap_err()
-            .contains("not a numeric key"));
+            .contains("not a key of the scenario format"));
+        let k = ScenarioKey::parse("hand.actuation", 2).unwrap();
+        assert_eq!(k.kind(), Kind::Text(&ACTUATIONS));
+        assert!(ScenarioKey::parse("hand.fingertip_corner[0]", 2).is_err());
         assert!(ScenarioKey::parse("rig.time_step_ms", 2)
             .unwrap_err()
             .contains("[rig]"));
@@ -294,12 +423,20 @@ mod tests {
                 .unwrap();
         ScenarioKey::parse("hand.thickness_mm", 2)
             .unwrap()
-            .set(&mut doc, 9.25, 2);
+            .set(&mut doc, &Input::Number(9.25), 2);
         ScenarioKey::parse("hand.joint_limits_deg[1][0]", 2)
             .unwrap()
-            .set(&mut doc, -5.0, 2);
+            .set(&mut doc, &Input::Number(-5.0), 2);
+        let corner = ScenarioKey::parse("hand.fingertip_corner", 2).unwrap();
+        assert_eq!(corner.get_input(&doc), Some(Input::Bool(false)));
+        corner.set(&mut doc, &Input::Bool(true), 2);
+        assert_eq!(corner.get_input(&doc), Some(Input::Bool(true)));
+        let act = ScenarioKey::parse("hand.actuation", 2).unwrap();
+        act.set(&mut doc, &Input::Text("locked".into()), 2);
         let text = doc.to_string();
         assert!(text.contains("thickness_mm = 9.25 # t"), "{text}");
+        assert!(text.contains("fingertip_corner = true"), "{text}");
+        assert!(text.contains("actuation = \"locked\""), "{text}");
         assert!(
             text.contains("joint_limits_deg = [[0.0, 170.0], [-5.0, 170.0]]"),
             "{text}"

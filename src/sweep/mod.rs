@@ -56,6 +56,7 @@ mod totals;
 
 pub use evaluate::{evaluate_scenario, DesignMetrics, DesignResult, Status, Weakest};
 pub use file::{sha256_hex, DESIGN_LIMIT};
+pub use keys::{Input, Kind};
 pub use pareto::{pareto_front, Front, Objective, PaperHand, Sense};
 pub use run::{run_sweep, RunRequest, RunSummary, Shard};
 pub use table::{ParetoError, Selection, SweepTable};

@@ -1,9 +1,9 @@
 //! A part of a sweep's output: Parquet (and CSV on request), written one row group per chunk of
 //! designs into a temporary file that is renamed to its final name only when complete.
 
-use super::{DesignResult, Sweep, SweepError};
+use super::{DesignResult, Input, Kind, Sweep, SweepError};
 use crate::model::format_angle;
-use arrow::array::{ArrayRef, Float64Builder, StringBuilder, UInt64Builder};
+use arrow::array::{ArrayRef, BooleanBuilder, Float64Builder, StringBuilder, UInt64Builder};
 use arrow::datatypes::{DataType, Field, Schema};
 use arrow::record_batch::RecordBatch;
 use parquet::arrow::ArrowWriter;
@@ -66,9 +66,18 @@ impl Layout {
     }
 }
 
+/// The Arrow type of an input column: Float64, Utf8 for a name, Boolean for a flag.
+fn input_type(kind: Kind) -> DataType {
+    match kind {
+        Kind::Number => DataType::Float64,
+        Kind::Text(_) => DataType::Utf8,
+        Kind::Bool => DataType::Boolean,
+    }
+}
+
 fn schema(sweep: &Sweep) -> Arc<Schema> {
     let cols = columns(sweep);
-    let inputs = sweep.input_columns().len();
+    let kinds = sweep.input_kinds();
     let fields: Vec<Field> = cols
         .iter()
         .enumerate()
@@ -76,10 +85,49 @@ fn schema(sweep: &Sweep) -> Arc<Schema> {
             "design_id" => Field::new(name, DataType::UInt64, false),
             "status" => Field::new(name, DataType::Utf8, false),
             "error" => Field::new(name, DataType::Utf8, true),
-            _ => Field::new(name, DataType::Float64, i > inputs),
+            _ if i <= kinds.len() => Field::new(name, input_type(kinds[i - 1]), false),
+            _ => Field::new(name, DataType::Float64, true),
         })
         .collect();
     Arc::new(Schema::new(fields))
+}
+
+/// The builder of an input column, of its type.
+enum InputBuilder {
+    Number(Float64Builder),
+    Text(StringBuilder),
+    Bool(BooleanBuilder),
+}
+
+impl InputBuilder {
+    fn of(kind: Kind) -> InputBuilder {
+        match kind {
+            Kind::Number => InputBuilder::Number(Float64Builder::new()),
+            Kind::Text(_) => InputBuilder::Text(StringBuilder::new()),
+            Kind::Bool => InputBuilder::Bool(BooleanBuilder::new()),
+        }
+    }
+
+    /// Append `x` (a value of another type than the column's is a null: never, for a validated
+    /// sweep).
+    fn append(&mut self, x: &Input) {
+        match (self, x) {
+            (InputBuilder::Number(b), Input::Number(x)) => b.append_value(*x),
+            (InputBuilder::Text(b), Input::Text(t)) => b.append_value(t),
+            (InputBuilder::Bool(b), Input::Bool(v)) => b.append_value(*v),
+            (InputBuilder::Number(b), _) => b.append_null(),
+            (InputBuilder::Text(b), _) => b.append_null(),
+            (InputBuilder::Bool(b), _) => b.append_null(),
+        }
+    }
+
+    fn finish(&mut self) -> ArrayRef {
+        match self {
+            InputBuilder::Number(b) => Arc::new(b.finish()),
+            InputBuilder::Text(b) => Arc::new(b.finish()),
+            InputBuilder::Bool(b) => Arc::new(b.finish()),
+        }
+    }
 }
 
 /// Each row's numbers after the inputs: r_min, r_max, Q_grasp, F_h per direction, Q_hold, and
@@ -106,27 +154,32 @@ fn metric_values(r: &DesignResult, layout: Layout) -> Vec<Option<f64>> {
 }
 
 /// A chunk of results as one record batch.
-fn batch(schema: &Arc<Schema>, rows: &[DesignResult], layout: Layout) -> RecordBatch {
-    let inputs = rows.first().map_or(0, |r| r.inputs.len());
+fn batch(
+    schema: &Arc<Schema>,
+    rows: &[DesignResult],
+    layout: Layout,
+    kinds: &[Kind],
+) -> RecordBatch {
     let mut ids = UInt64Builder::with_capacity(rows.len());
-    let mut numbers: Vec<Float64Builder> = (0..inputs + layout.metrics())
+    let mut inputs: Vec<InputBuilder> = kinds.iter().map(|k| InputBuilder::of(*k)).collect();
+    let mut numbers: Vec<Float64Builder> = (0..layout.metrics())
         .map(|_| Float64Builder::with_capacity(rows.len()))
         .collect();
     let mut status = StringBuilder::new();
     let mut error = StringBuilder::new();
     for r in rows {
         ids.append_value(r.design_id);
-        let values = r.inputs.iter().map(|x| Some(*x));
-        for (b, x) in numbers
-            .iter_mut()
-            .zip(values.chain(metric_values(r, layout)))
-        {
+        for (b, x) in inputs.iter_mut().zip(&r.inputs) {
+            b.append(x);
+        }
+        for (b, x) in numbers.iter_mut().zip(metric_values(r, layout)) {
             b.append_option(x);
         }
         status.append_value(r.status.as_str());
         error.append_option(r.error.as_deref());
     }
     let mut cols: Vec<ArrayRef> = vec![Arc::new(ids.finish())];
+    cols.extend(inputs.iter_mut().map(InputBuilder::finish));
     cols.extend(numbers.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
     cols.push(Arc::new(status.finish()));
     cols.push(Arc::new(error.finish()));
@@ -137,7 +190,7 @@ fn batch(schema: &Arc<Schema>, rows: &[DesignResult], layout: Layout) -> RecordB
 fn csv_record(r: &DesignResult, layout: Layout) -> Vec<String> {
     let num = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:?}"));
     let mut rec = vec![r.design_id.to_string()];
-    rec.extend(r.inputs.iter().map(|x| num(Some(*x))));
+    rec.extend(r.inputs.iter().map(Input::to_string));
     rec.extend(metric_values(r, layout).into_iter().map(num));
     rec.push(r.status.as_str().to_string());
     rec.push(r.error.clone().unwrap_or_default());
@@ -165,6 +218,7 @@ pub(super) struct PartWriter {
     csv: Option<csv::Writer<File>>,
     schema: Arc<Schema>,
     layout: Layout,
+    kinds: Vec<Kind>,
     /// (temporary, final) names.
     files: Vec<(PathBuf, PathBuf)>,
 }
@@ -215,6 +269,7 @@ impl PartWriter {
             csv,
             schema,
             layout: Layout::of(sweep),
+            kinds: sweep.input_kinds(),
             files,
         })
     }
@@ -225,7 +280,7 @@ impl PartWriter {
             return Ok(());
         }
         let tmp = &self.files[0].0;
-        let b = batch(&self.schema, rows, self.layout);
+        let b = batch(&self.schema, rows, self.layout, &self.kinds);
         self.parquet.write(&b).map_err(|e| output_error(tmp, e))?;
         self.parquet.flush().map_err(|e| output_error(tmp, e))?;
         if let Some(w) = &mut self.csv {

@@ -10,7 +10,7 @@
 //! evaluated with the sweep's directions and placed against the front.
 
 use super::table::{ParetoError, SweepTable};
-use super::{evaluate_scenario, Sweep};
+use super::{evaluate_scenario, Input, Sweep};
 use crate::model::format_angle;
 use std::collections::BTreeMap;
 
@@ -126,6 +126,9 @@ fn terms_of(part: &str, table: &SweepTable) -> Result<(Vec<Term>, String), Paret
         return Ok((vec![Term::Column(part.into())], part.into()));
     }
     let unknown = || table.unknown("--objective", part);
+    if table.label(part).is_some() {
+        return Err(unknown());
+    }
     let Some(sweep) = &table.sweep else {
         return Err(unknown());
     };
@@ -183,7 +186,7 @@ pub struct PaperHand {
     /// The base scenario's name.
     pub name: String,
     /// Its value of each input column (`None` where it has none).
-    pub inputs: Vec<(String, Option<f64>)>,
+    pub inputs: Vec<(String, Option<Input>)>,
     /// Its value of every numeric column it has: the inputs and the metrics.
     pub columns: BTreeMap<String, f64>,
     /// Its Q_grasp.
@@ -293,14 +296,14 @@ fn paper_hand(
     candidates: &[usize],
 ) -> PaperHand {
     let m = evaluate_scenario(&sweep.base, &sweep.directions_deg, sweep.weakest);
-    let inputs: Vec<(String, Option<f64>)> = sweep
+    let inputs: Vec<(String, Option<Input>)> = sweep
         .input_columns()
         .into_iter()
         .zip(sweep.base_inputs())
         .collect();
     let mut cols: BTreeMap<String, f64> = inputs
         .iter()
-        .filter_map(|(c, x)| x.map(|x| (c.clone(), x)))
+        .filter_map(|(c, x)| Some((c.clone(), x.as_ref()?.as_f64()?)))
         .collect();
     let metrics = [("r_min_mm", m.r_min_mm), ("r_max_mm", m.r_max_mm)];
     cols.extend(
@@ -347,20 +350,28 @@ fn paper_hand(
     }
 }
 
-/// The ok design whose inputs equal `inputs` (to 1e-9 relative), if any.
+/// The ok design whose inputs equal `inputs` (numbers to 1e-9 relative, names and flags
+/// exactly), if any.
 fn same_design(
     table: &SweepTable,
-    inputs: &[(String, Option<f64>)],
+    inputs: &[(String, Option<Input>)],
     candidates: &[usize],
 ) -> Option<u64> {
-    let cols: Vec<(usize, f64)> = inputs
-        .iter()
-        .map(|(c, x)| Some((table.column(c)?, (*x)?)))
-        .collect::<Option<_>>()?;
     let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1.0);
+    let matches = |r: usize| {
+        inputs
+            .iter()
+            .all(|(c, x)| match (x, table.column(c), table.label(c)) {
+                (Some(Input::Number(x)), Some(i), _) => near(table.values[i][r], *x),
+                (Some(x @ (Input::Text(_) | Input::Bool(_))), _, Some(l)) => {
+                    l.values.text(r) == Some(x.to_string())
+                }
+                _ => false,
+            })
+    };
     candidates
         .iter()
-        .find(|&&r| cols.iter().all(|&(c, x)| near(table.values[c][r], x)))
+        .find(|&&r| matches(r))
         .map(|&r| table.design_id[r])
 }
 

@@ -3,7 +3,7 @@
 
 use super::{Sweep, SweepError};
 use arrow::array::{
-    Array, ArrayRef, Float64Array, Float64Builder, StringArray, StringBuilder, UInt64Array,
+    Array, ArrayRef, BooleanArray, Float64Array, StringArray, StringBuilder, UInt64Array,
     UInt64Builder,
 };
 use arrow::datatypes::{DataType, Field, Schema};
@@ -100,6 +100,18 @@ pub enum ParetoError {
         /// The numeric columns.
         available: String,
     },
+    /// An objective or map axis names a column that is not numeric (a name or a flag).
+    #[error("{what} `{column}`: a {kind} column, carried through but not a number (not an objective or an axis); the numeric columns are {available}")]
+    NotNumeric {
+        /// Where it was named (`--objective`, `--map-x`).
+        what: String,
+        /// The name.
+        column: String,
+        /// `text` or `boolean`.
+        kind: String,
+        /// The numeric columns.
+        available: String,
+    },
     /// An objective could not be parsed.
     #[error("--objective `{text}`: {why}")]
     BadObjective {
@@ -126,17 +138,73 @@ pub enum ParetoError {
     },
 }
 
+/// The values of a column that is not numeric, one per row (`None` for a null).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Labels {
+    /// Names (a Utf8 column, e.g. `hand.actuation`).
+    Text(Vec<Option<String>>),
+    /// Flags (a Boolean column, e.g. `hand.fingertip_corner`).
+    Bool(Vec<Option<bool>>),
+}
+
+impl Labels {
+    /// `text` or `boolean`, for messages.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Labels::Text(_) => "text",
+            Labels::Bool(_) => "boolean",
+        }
+    }
+
+    /// Row `r`'s value as written in the CSV (`None` for a null).
+    pub fn text(&self, r: usize) -> Option<String> {
+        match self {
+            Labels::Text(v) => v[r].clone(),
+            Labels::Bool(v) => v[r].map(|b| b.to_string()),
+        }
+    }
+
+    fn extend(&mut self, other: Labels) {
+        match (self, other) {
+            (Labels::Text(a), Labels::Text(b)) => a.extend(b),
+            (Labels::Bool(a), Labels::Bool(b)) => a.extend(b),
+            _ => unreachable!("the parts' columns are checked to match"),
+        }
+    }
+
+    /// The rows `rows` as an Arrow array of the column's type.
+    fn array(&self, rows: &[usize]) -> ArrayRef {
+        match self {
+            Labels::Text(v) => Arc::new(StringArray::from_iter(rows.iter().map(|&r| v[r].clone()))),
+            Labels::Bool(v) => Arc::new(BooleanArray::from_iter(rows.iter().map(|&r| v[r]))),
+        }
+    }
+}
+
+/// A column that is not numeric, carried through from the parts to the front.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LabelColumn {
+    /// Its name (a scenario key, e.g. `hand.actuation`).
+    pub name: String,
+    /// Its values.
+    pub values: Labels,
+}
+
 /// The union of a sweep's parts: every design's numbers (column-major) and status.
 #[derive(Clone, Debug)]
 pub struct SweepTable {
     /// The parts read, in the order given.
     pub files: Vec<PathBuf>,
-    /// The numeric (Float64) columns, in file order: the inputs, then the metrics.
+    /// The numeric columns, in file order: the inputs, then the metrics.
     pub columns: Vec<String>,
-    /// The input columns (those between `design_id` and `r_min_mm`).
+    /// The input columns (those between `design_id` and `r_min_mm`), numeric or not.
     pub inputs: Vec<String>,
+    /// Every column between `design_id` and `status`, numeric or not, in file order.
+    pub layout: Vec<String>,
     /// `values[column][row]`; a null is NaN.
     pub values: Vec<Vec<f64>>,
+    /// The columns that are not numeric (Utf8 and Boolean inputs), in file order.
+    pub labels: Vec<LabelColumn>,
     /// Each row's design id.
     pub design_id: Vec<u64>,
     /// Whether each row's status is `ok`.
@@ -225,7 +293,7 @@ impl SweepTable {
 
     fn columns_with_ids(&self) -> Vec<String> {
         let mut c = vec!["design_id".to_string()];
-        c.extend(self.columns.iter().cloned());
+        c.extend(self.layout.iter().cloned());
         c.extend(["status", "error"].map(String::from));
         c
     }
@@ -247,6 +315,9 @@ impl SweepTable {
         self.design_id.extend(part.design_id);
         for (col, v) in self.values.iter_mut().zip(part.values) {
             col.extend(v);
+        }
+        for (col, v) in self.labels.iter_mut().zip(part.labels) {
+            col.values.extend(v.values);
         }
         for s in part.status {
             self.ok.push(s == "ok");
@@ -270,14 +341,37 @@ impl SweepTable {
         self.columns.iter().position(|c| c == name)
     }
 
+    /// A column that is not numeric.
+    pub fn label(&self, name: &str) -> Option<&LabelColumn> {
+        self.labels.iter().find(|c| c.name == name)
+    }
+
     /// The index of a numeric column, or an error naming `what` (e.g. `--map-x`), the parts and
-    /// the columns there are.
+    /// the columns there are (a column that is not numeric is an error of its own).
     pub fn require(&self, what: &str, name: &str) -> Result<usize, ParetoError> {
         self.column(name).ok_or_else(|| self.unknown(what, name))
     }
 
-    /// The error for a column `name` that the table does not have, named by `what`.
+    /// Row `r`'s value of column `name` as printed: a number to 4 decimals (`–` for none), a
+    /// name or flag as it is.
+    pub fn cell(&self, name: &str, r: usize) -> String {
+        match (self.column(name), self.label(name)) {
+            (Some(c), _) if self.values[c][r].is_finite() => format!("{:.4}", self.values[c][r]),
+            (_, Some(l)) => l.values.text(r).unwrap_or_else(|| "–".into()),
+            _ => "–".into(),
+        }
+    }
+
+    /// The error for a column `name` that the table does not have as a number, named by `what`.
     pub fn unknown(&self, what: &str, name: &str) -> ParetoError {
+        if let Some(l) = self.label(name) {
+            return ParetoError::NotNumeric {
+                what: what.to_string(),
+                column: name.to_string(),
+                kind: l.values.kind().to_string(),
+                available: self.columns.join(", "),
+            };
+        }
         ParetoError::UnknownColumn {
             what: what.to_string(),
             column: name.to_string(),
@@ -293,20 +387,41 @@ impl SweepTable {
     }
 }
 
+/// What a column between `design_id` and `status` holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Class {
+    Number,
+    Text,
+    Bool,
+}
+
 /// One part as read.
 struct Part {
     columns: Vec<String>,
+    /// The class of each column between `design_id` and `status`.
+    classes: Vec<Class>,
     meta: BTreeMap<String, String>,
     design_id: Vec<u64>,
     values: Vec<Vec<f64>>,
+    labels: Vec<LabelColumn>,
     status: Vec<String>,
 }
 
 impl Part {
+    /// The columns between `design_id` and `status` of a class.
+    fn data(&self, class: Class) -> impl Iterator<Item = &String> + '_ {
+        let data = &self.columns[1..self.columns.len() - 2];
+        data.iter()
+            .zip(&self.classes)
+            .filter(move |(_, c)| **c == class)
+            .map(|(n, _)| n)
+    }
+
     /// A table with this part's columns and no rows.
     fn empty_table(&self) -> SweepTable {
-        let numeric: Vec<String> = self.columns[1..self.columns.len() - 2].to_vec();
-        let inputs = numeric
+        let layout: Vec<String> = self.columns[1..self.columns.len() - 2].to_vec();
+        let numeric: Vec<String> = self.data(Class::Number).cloned().collect();
+        let inputs = layout
             .iter()
             .take_while(|c| c.as_str() != "r_min_mm")
             .cloned()
@@ -315,6 +430,8 @@ impl Part {
             files: Vec::new(),
             values: vec![Vec::new(); numeric.len()],
             columns: numeric,
+            labels: empty_labels(&layout, &self.classes),
+            layout,
             inputs,
             design_id: Vec::new(),
             ok: Vec::new(),
@@ -325,8 +442,30 @@ impl Part {
     }
 }
 
-/// The columns every sweep part has, in place: `design_id` first, `status`, `error` last.
-fn check_layout(path: &Path, columns: &[String], types: &[DataType]) -> Result<(), ParetoError> {
+/// The label columns of a layout, without rows.
+fn empty_labels(layout: &[String], classes: &[Class]) -> Vec<LabelColumn> {
+    (layout.iter().zip(classes))
+        .filter_map(|(name, c)| {
+            let values = match c {
+                Class::Number => return None,
+                Class::Text => Labels::Text(Vec::new()),
+                Class::Bool => Labels::Bool(Vec::new()),
+            };
+            Some(LabelColumn {
+                name: name.clone(),
+                values,
+            })
+        })
+        .collect()
+}
+
+/// The columns every sweep part has, in place: `design_id` first, `status`, `error` last,
+/// numeric `q_grasp` and `q_hold`; the class of each column between (numbers, text or flags).
+fn check_layout(
+    path: &Path,
+    columns: &[String],
+    types: &[DataType],
+) -> Result<Vec<Class>, ParetoError> {
     let missing = |column: &str| ParetoError::NotASweepPart {
         path: path.to_path_buf(),
         column: column.to_string(),
@@ -341,15 +480,25 @@ fn check_layout(path: &Path, columns: &[String], types: &[DataType]) -> Result<(
     if columns[n - 2] != "status" || columns[n - 1] != "error" || !text(&types[n - 2]) {
         return Err(missing("status"));
     }
+    let mut classes = Vec::new();
+    for (c, t) in columns[1..n - 2].iter().zip(&types[1..n - 2]) {
+        classes.push(match t {
+            t if t.is_numeric() => Class::Number,
+            DataType::Boolean => Class::Bool,
+            t if text(t) => Class::Text,
+            _ => return Err(missing(&format!("{c} (as a number, text or a boolean)"))),
+        });
+    }
     for c in ["q_grasp", "q_hold"] {
-        if !columns.iter().any(|x| x == c) {
-            return Err(missing(c));
+        match columns[1..n - 2].iter().position(|x| x == c) {
+            None => return Err(missing(c)),
+            Some(i) if classes[i] != Class::Number => {
+                return Err(missing(&format!("{c} (as a number)")))
+            }
+            Some(_) => {}
         }
     }
-    match types[1..n - 2].iter().position(|t| !t.is_numeric()) {
-        Some(i) => Err(missing(&format!("{} (as a number)", columns[i + 1]))),
-        None => Ok(()),
-    }
+    Ok(classes)
 }
 
 fn read_part(path: &Path) -> Result<Part, ParetoError> {
@@ -375,13 +524,16 @@ fn read_part(path: &Path) -> Result<Part, ParetoError> {
     let fields = builder.schema().fields().clone();
     let columns: Vec<String> = fields.iter().map(|f| f.name().clone()).collect();
     let types: Vec<DataType> = fields.iter().map(|f| f.data_type().clone()).collect();
-    check_layout(path, &columns, &types)?;
-    let n = columns.len();
+    let classes = check_layout(path, &columns, &types)?;
+    let numeric = classes.iter().filter(|c| **c == Class::Number).count();
+    let labels = empty_labels(&columns[1..columns.len() - 2], &classes);
     let mut part = Part {
         columns,
+        classes,
         meta,
         design_id: Vec::new(),
-        values: vec![Vec::new(); n - 3],
+        values: vec![Vec::new(); numeric],
+        labels,
         status: Vec::new(),
     };
     for batch in builder.build().map_err(|e| bad(&e))? {
@@ -404,10 +556,32 @@ fn append_batch(part: &mut Part, batch: &RecordBatch) -> Option<()> {
         return None;
     }
     part.design_id.extend(ids.values().iter().copied());
-    for (c, out) in part.values.iter_mut().enumerate() {
-        let a = cast_to(batch, c + 1, &DataType::Float64)?;
-        let a = a.as_any().downcast_ref::<Float64Array>()?;
-        out.extend((0..a.len()).map(|i| if a.is_null(i) { f64::NAN } else { a.value(i) }));
+    let (mut numbers, mut labels) = (part.values.iter_mut(), part.labels.iter_mut());
+    for (c, class) in part.classes.iter().enumerate() {
+        let to = match class {
+            Class::Number => DataType::Float64,
+            Class::Text => DataType::Utf8,
+            Class::Bool => DataType::Boolean,
+        };
+        let a = cast_to(batch, c + 1, &to)?;
+        let valid = |i: usize| !a.is_null(i);
+        match class {
+            Class::Number => {
+                let f = a.as_any().downcast_ref::<Float64Array>()?;
+                let out = numbers.next()?;
+                out.extend((0..a.len()).map(|i| if valid(i) { f.value(i) } else { f64::NAN }));
+            }
+            Class::Text => {
+                let t = a.as_any().downcast_ref::<StringArray>()?;
+                let v = (0..a.len()).map(|i| valid(i).then(|| t.value(i).to_string()));
+                labels.next()?.values.extend(Labels::Text(v.collect()));
+            }
+            Class::Bool => {
+                let b = a.as_any().downcast_ref::<BooleanArray>()?;
+                let v = (0..a.len()).map(|i| valid(i).then(|| b.value(i)));
+                labels.next()?.values.extend(Labels::Bool(v.collect()));
+            }
+        }
     }
     let status = cast_to(batch, n - 2, &DataType::Utf8)?;
     let status = status.as_any().downcast_ref::<StringArray>()?;
@@ -454,40 +628,53 @@ pub struct Selection<'a> {
 impl Selection<'_> {
     fn names(&self) -> Vec<String> {
         let mut c = vec!["design_id".to_string()];
-        c.extend(self.table.columns.iter().cloned());
+        c.extend(self.table.layout.iter().cloned());
         c.extend(self.extra.iter().map(|(n, _)| n.clone()));
         c
     }
 
-    /// The numbers of selected row `k`: the table's columns, then the extra ones.
-    fn numbers(&self, k: usize) -> impl Iterator<Item = f64> + '_ {
-        let r = self.rows[k];
-        let t = self.table.values.iter().map(move |c| c[r]);
-        t.chain(self.extra.iter().map(move |(_, v)| v[k]))
+    /// Column `name` of the selected rows: a number (NaN for none) or a label.
+    fn numbers(&self, name: &str) -> Option<Vec<f64>> {
+        let c = self.table.column(name)?;
+        Some(self.rows.iter().map(|&r| self.table.values[c][r]).collect())
+    }
+
+    /// The data columns of the selected rows as Arrow arrays, in layout order, then the extra
+    /// ones: numbers as Float64 (NaN as null), labels as they were read.
+    fn arrays(&self) -> Vec<(Field, ArrayRef)> {
+        let float = |name: &str, v: &[f64]| -> (Field, ArrayRef) {
+            let a = Float64Array::from_iter(v.iter().map(|x| x.is_finite().then_some(*x)));
+            (Field::new(name, DataType::Float64, true), Arc::new(a))
+        };
+        let mut out = Vec::new();
+        for name in &self.table.layout {
+            match (self.numbers(name), self.table.label(name)) {
+                (Some(v), _) => out.push(float(name, &v)),
+                (None, Some(l)) => {
+                    let a = l.values.array(self.rows);
+                    out.push((Field::new(name, a.data_type().clone(), true), a));
+                }
+                (None, None) => unreachable!("every layout column is a number or a label"),
+            }
+        }
+        out.extend(self.extra.iter().map(|(n, v)| float(n, v)));
+        out
     }
 
     fn batch(&self) -> Result<RecordBatch, arrow::error::ArrowError> {
-        let names = self.names();
         let mut fields = vec![Field::new("design_id", DataType::UInt64, false)];
-        fields.extend(
-            names[1..]
-                .iter()
-                .map(|n| Field::new(n, DataType::Float64, true)),
-        );
-        fields.push(Field::new("status", DataType::Utf8, false));
         let mut ids = UInt64Builder::new();
-        let mut numbers: Vec<Float64Builder> =
-            (1..names.len()).map(|_| Float64Builder::new()).collect();
         let mut status = StringBuilder::new();
-        for (k, &r) in self.rows.iter().enumerate() {
+        for &r in self.rows {
             ids.append_value(self.table.design_id[r]);
-            for (b, x) in numbers.iter_mut().zip(self.numbers(k)) {
-                b.append_option(x.is_finite().then_some(x));
-            }
             status.append_value(if self.table.ok[r] { "ok" } else { "not_ok" });
         }
         let mut cols: Vec<ArrayRef> = vec![Arc::new(ids.finish())];
-        cols.extend(numbers.iter_mut().map(|b| Arc::new(b.finish()) as ArrayRef));
+        for (f, a) in self.arrays() {
+            fields.push(f);
+            cols.push(a);
+        }
+        fields.push(Field::new("status", DataType::Utf8, false));
         cols.push(Arc::new(status.finish()));
         RecordBatch::try_new(Arc::new(Schema::new(fields)), cols)
     }
@@ -525,18 +712,31 @@ impl Selection<'_> {
         let mut head = self.names();
         head.push("status".into());
         w.write_record(&head).map_err(|e| err(&e))?;
+        let columns: Vec<Vec<String>> = (self.table.layout.iter())
+            .map(|name| match (self.numbers(name), self.table.label(name)) {
+                (Some(v), _) => v.iter().map(|x| csv_number(*x)).collect(),
+                (None, Some(l)) => (self.rows.iter())
+                    .map(|&r| l.values.text(r).unwrap_or_default())
+                    .collect(),
+                (None, None) => vec![String::new(); self.rows.len()],
+            })
+            .chain((self.extra.iter()).map(|(_, v)| v.iter().map(|x| csv_number(*x)).collect()))
+            .collect();
         for (k, &r) in self.rows.iter().enumerate() {
             let mut rec = vec![self.table.design_id[r].to_string()];
-            rec.extend(self.numbers(k).map(|x| {
-                if x.is_finite() {
-                    format!("{x:?}")
-                } else {
-                    String::new()
-                }
-            }));
+            rec.extend(columns.iter().map(|c| c[k].clone()));
             rec.push(if self.table.ok[r] { "ok" } else { "not_ok" }.into());
             w.write_record(&rec).map_err(|e| err(&e))?;
         }
         w.flush().map_err(|e| err(&e))
+    }
+}
+
+/// A number as the CSV writes it: exactly (`{:?}`), empty for none.
+fn csv_number(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:?}")
+    } else {
+        String::new()
     }
 }

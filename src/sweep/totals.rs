@@ -13,7 +13,7 @@
 
 use super::designs::{Spec, Target, Vary};
 use super::file::Checker;
-use super::keys::ScenarioKey;
+use super::keys::{Kind, ScenarioKey};
 use toml::Spanned;
 
 /// One fixed total.
@@ -117,7 +117,14 @@ impl Checker<'_> {
                     }
                 };
                 let taken = keys.contains(&parsed) || out.iter().any(|o| o.keys.contains(&parsed));
-                if taken {
+                if parsed.kind() != Kind::Number {
+                    self.push(
+                        k.span(),
+                        &key_at,
+                        "is not a number: the parts of a fixed total are numeric keys",
+                    );
+                    continue;
+                } else if taken {
                     self.push(k.span(), &key_at, "is a part of a fixed total already");
                 } else if keys.first().is_some_and(|f| f.unit() != parsed.unit()) {
                     self.push(

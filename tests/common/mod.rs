@@ -81,6 +81,8 @@ pub enum Cell {
     Bits(Option<u64>),
     /// A string, `None` when null.
     Text(Option<String>),
+    /// A boolean, `None` when null.
+    Bool(Option<bool>),
 }
 
 impl Cell {
@@ -102,7 +104,7 @@ pub fn read_parquet(
     Vec<Vec<Cell>>,
     std::collections::BTreeMap<String, String>,
 ) {
-    use arrow::array::{Array, Float64Array, StringArray, UInt64Array};
+    use arrow::array::{Array, BooleanArray, Float64Array, StringArray, UInt64Array};
     use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
     let file = std::fs::File::open(path).expect("the Parquet file");
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).expect("a Parquet file");
@@ -134,6 +136,8 @@ pub fn read_parquet(
                         Cell::Id(a.value(i))
                     } else if let Some(a) = c.as_any().downcast_ref::<Float64Array>() {
                         Cell::Bits((!a.is_null(i)).then(|| a.value(i).to_bits()))
+                    } else if let Some(a) = c.as_any().downcast_ref::<BooleanArray>() {
+                        Cell::Bool((!a.is_null(i)).then(|| a.value(i)))
                     } else {
                         let a = c
                             .as_any()
