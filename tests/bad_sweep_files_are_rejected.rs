@@ -188,3 +188,96 @@ fn a_sobol_sweep_beyond_the_sequence_or_its_seed_is_located() {
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("thickness_mm = "), "{out}");
 }
+
+#[test]
+fn a_value_of_the_wrong_kind_for_its_key_is_located_with_the_allowed_values() {
+    let actuations = "\"constant_tension\", \"elastic_cable\", \"locked\"";
+    assert_located(
+        "actuation-number",
+        "[[vary]]\nkey = \"hand.actuation\"\nvalues = [1.0]\n",
+        "4:11: `vary[0].values[0]` = 1.0",
+        &format!("must be one of {actuations} (the values of `hand.actuation`)"),
+    );
+    assert_located(
+        "actuation-unknown",
+        "[[vary]]\nkey = \"hand.actuation\"\nvalues = [\"locked\", \"spring\"]\n",
+        "4:21: `vary[0].values[1]` = \"spring\"",
+        &format!("must be one of {actuations}"),
+    );
+    assert_located(
+        "corner-number",
+        "[[vary]]\nkey = \"hand.fingertip_corner\"\nvalues = [true, 0]\n",
+        "4:17: `vary[0].values[1]` = 0",
+        "must be true or false (the values of `hand.fingertip_corner`)",
+    );
+    assert_located(
+        "thickness-text",
+        "[[vary]]\nkey = \"hand.thickness_mm\"\nvalues = [8.0, \"thick\"]\n",
+        "4:16: `vary[0].values[1]` = \"thick\"",
+        "must be a number (the values of `hand.thickness_mm`)",
+    );
+}
+
+#[test]
+fn a_range_or_sample_of_a_name_or_flag_is_located() {
+    assert_located(
+        "actuation-range",
+        "[[vary]]\nkey = \"hand.actuation\"\nrange = { from = 0.0, to = 1.0, steps = 2 }\n",
+        "4:9: `vary[0].range`",
+        "`hand.actuation` is not a number: list its values with `values = [...]` (one of \"constant_tension\"",
+    );
+    assert_located(
+        "corner-sample",
+        "[[vary]]\nkey = \"hand.fingertip_corner\"\nsample = { from = 0.0, to = 1.0 }\n\
+         [sampling]\nmethod = \"sobol\"\nsamples = 4\nseed = 1\n",
+        "4:10: `vary[0].sample`",
+        "`hand.fingertip_corner` is not a number: list its values with `values = [...]` (true or false)",
+    );
+    assert_located(
+        "actuation-in-a-total",
+        "[[fixed_total]]\nkeys = [\"hand.actuation\", \"hand.thickness_mm\"]\ntotal = 10.0\n",
+        "3:9: `fixed_total[0].keys[0]` = \"hand.actuation\"",
+        "is not a number: the parts of a fixed total are numeric keys",
+    );
+}
+
+#[test]
+fn an_elastic_cable_needs_a_stiffness_and_a_stiffness_an_elastic_cable() {
+    // The base, two_phalanx.toml, has constant tension and no cable stiffness.
+    assert_located(
+        "elastic-without-stiffness",
+        "[[vary]]\nkey = \"hand.actuation\"\nvalues = [\"constant_tension\", \"elastic_cable\"]\n",
+        "4:31: `vary[0].values[1]` = \"elastic_cable\"",
+        "needs `hand.cable_stiffness_n_per_mm`: the base scenario has none; add it to the base or vary it",
+    );
+    assert_located(
+        "stiffness-without-elastic",
+        "[[vary]]\nkey = \"hand.cable_stiffness_n_per_mm\"\nvalues = [5.0]\n",
+        "3:7: `vary[0].key`",
+        "is used only with actuation = \"elastic_cable\"",
+    );
+    // Both varied: valid, and the designs without the elastic cable drop the stiffness.
+    let dir = fresh_dir("elastic-with-stiffness");
+    let file = dir.join("sweep.toml");
+    let body = "[[vary]]\nkey = \"hand.actuation\"\nvalues = [\"elastic_cable\", \"locked\"]\n\
+                [[vary]]\nkey = \"hand.cable_stiffness_n_per_mm\"\nvalues = [5.0]\n";
+    let text = format!(
+        "base = {:?}\n{body}",
+        crate_file("scenarios/two_phalanx.toml")
+    );
+    std::fs::write(&file, text).unwrap();
+    let show = |id: &str| handrig(&["sweep", file.to_str().unwrap(), "--show-design", id]);
+    let (code, elastic, err) = show("0");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        elastic.contains("actuation = \"elastic_cable\"")
+            && elastic.contains("cable_stiffness_n_per_mm = 5.0"),
+        "{elastic}"
+    );
+    let (code, locked, err) = show("1");
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        locked.contains("actuation = \"locked\"") && !locked.contains("cable_stiffness"),
+        "{locked}"
+    );
+}

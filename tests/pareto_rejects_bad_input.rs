@@ -186,3 +186,76 @@ fn parts_of_two_sweep_files_are_refused() {
         "{err}"
     );
 }
+
+#[test]
+fn a_name_or_flag_column_is_carried_to_the_front_but_is_no_objective_or_axis() {
+    let dir = fresh_dir("pareto-labels");
+    let sweep = dir.join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "base = {:?}\ndirections_deg = [90.0]\n\
+             [[vary]]\nkey = \"hand.actuation\"\nvalues = [\"constant_tension\", \"locked\"]\n\
+             [[vary]]\nkey = \"hand.fingertip_corner\"\nvalues = [false, true]\n\
+             [[vary]]\nkey = \"hand.pulley_radii_mm[1]\"\nvalues = [4.0, 5.0]\n",
+            crate_file("scenarios/two_phalanx_elastic_cable.toml")
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let out = out.to_str().unwrap();
+    let (code, _, err) = handrig(&["sweep", sweep.to_str().unwrap(), "--out", out, "--quiet"]);
+    assert_eq!(code, 0, "{err}");
+    let front = format!("{out}/pareto");
+    for (flag, column, kind) in [
+        ("--objective", "max:hand.actuation", "text"),
+        (
+            "--objective",
+            "min:hand.fingertip_corner + q_grasp",
+            "boolean",
+        ),
+    ] {
+        let err = rejected(&["pareto", out, "--out", &front, flag, column]);
+        assert!(
+            err.contains(&format!(
+                "a {kind} column, carried through but not a number"
+            )) && err.contains("the numeric columns are hand.pulley_radii_mm[1], r_min_mm"),
+            "{column}: {err}"
+        );
+    }
+    let err = rejected(&[
+        "pareto",
+        out,
+        "--out",
+        &front,
+        "--map-x",
+        "hand.actuation",
+        "--map-y",
+        "q_hold",
+    ]);
+    assert!(
+        err.contains("--map-x `hand.actuation`: a text column"),
+        "{err}"
+    );
+    // The front keeps the part's columns, their types and the rows' values.
+    let (code, _, err) = handrig(&["pareto", out, "--out", &front, "--csv"]);
+    assert_eq!(code, 0, "{err}");
+    let (part_cols, part_rows, _) =
+        common::read_parquet(Path::new(&format!("{out}/part-1-of-1.parquet")));
+    let (cols, rows, _) = common::read_parquet(Path::new(&format!("{front}/front.parquet")));
+    assert_eq!(cols[..cols.len() - 1], part_cols[..part_cols.len() - 2]);
+    assert!(!rows.is_empty());
+    for r in &rows {
+        let common::Cell::Id(id) = r[0] else {
+            panic!("{r:?}")
+        };
+        let p = &part_rows[id as usize];
+        assert_eq!(r[..cols.len() - 1], p[..cols.len() - 1], "design {id}");
+        assert!(
+            matches!(r[1], common::Cell::Text(Some(_)))
+                && matches!(r[2], common::Cell::Bool(Some(_)))
+        );
+    }
+    let csv = std::fs::read_to_string(format!("{front}/front.csv")).unwrap();
+    assert!(csv.lines().nth(1).unwrap().contains(",locked,"), "{csv}");
+}

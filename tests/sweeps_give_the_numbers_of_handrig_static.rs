@@ -278,3 +278,110 @@ fn with_weakest_each_row_has_the_weakest_direction_of_handrig_static() {
         assert!(row[q].f64().unwrap() <= q_hold + 1e-12);
     }
 }
+
+#[test]
+fn varying_the_actuation_and_the_corner_gives_the_numbers_of_handrig_static() {
+    let dir = fresh_dir("sweep-actuation");
+    let base = crate_file("scenarios/two_phalanx_elastic_cable.toml");
+    let sweep = dir.join("sweep.toml");
+    std::fs::write(
+        &sweep,
+        format!(
+            "base = {base:?}\ndirections_deg = [30.0, 90.0]\n\
+             [[vary]]\nkey = \"hand.actuation\"\nvalues = [\"constant_tension\", \"elastic_cable\", \"locked\"]\n\
+             [[vary]]\nkey = \"hand.fingertip_corner\"\nvalues = [false, true]\n\
+             [[vary]]\nkey = \"object.radius_mm\"\nvalues = [40.0]\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let (ok, _, err) = handrig_ok(&[
+        "sweep",
+        sweep.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--csv",
+    ]);
+    assert!(ok, "{err}");
+    let (cols, rows, _) = read_parquet(&out.join("part-1-of-1.parquet"));
+    assert_eq!(
+        cols[1..4],
+        [
+            "hand.actuation",
+            "hand.fingertip_corner",
+            "object.radius_mm"
+        ]
+    );
+    assert_eq!(rows.len(), 6);
+    // Each design's scenario written by hand from the base file: the keys set by text, the
+    // stiffness removed where the cable is not elastic.
+    let text = std::fs::read_to_string(&base).unwrap();
+    let mut q_hold = Vec::new();
+    for (id, row) in rows.iter().enumerate() {
+        let (actuation, corner) = (
+            ["constant_tension", "elastic_cable", "locked"][id / 2],
+            id % 2 == 1,
+        );
+        assert_eq!(row[1], Cell::Text(Some(actuation.into())), "design {id}");
+        assert_eq!(row[2], Cell::Bool(Some(corner)), "design {id}");
+        assert_eq!(
+            row[10],
+            Cell::Text(Some("ok".into())),
+            "design {id}: {row:?}"
+        );
+        let mut scenario = text
+            .replace(
+                "actuation = \"elastic_cable\"",
+                &format!("actuation = {actuation:?}\nfingertip_corner = {corner}"),
+            )
+            .replace("radius_mm = 65.0", "radius_mm = 40.0");
+        if actuation != "elastic_cable" {
+            let line = scenario
+                .lines()
+                .find(|l| l.starts_with("cable_stiffness_n_per_mm"))
+                .unwrap()
+                .to_string();
+            scenario = scenario.replace(&format!("{line}\n"), "");
+        }
+        let file = dir.join(format!("by-hand-{id}.toml"));
+        std::fs::write(&file, scenario).unwrap();
+        let (ok, json, err) = handrig_ok(&[
+            "static",
+            file.to_str().unwrap(),
+            "--json",
+            "--directions",
+            "30,90",
+            "--no-weakest",
+        ]);
+        assert!(ok, "design {id}: {err}");
+        let expect = [
+            json_number(&json, "r_min_mm", 0),
+            json_number(&json, "r_max_mm", 0),
+            json_number(&json, "q_grasp", 0),
+            json_number(&json, "f_h_refined_n", 0),
+            json_number(&json, "f_h_refined_n", 1),
+            json_number(&json, "q_hold_refined", 0),
+        ];
+        let got: Vec<Option<f64>> = row[4..10].iter().map(Cell::f64).collect();
+        for (g, e) in got.iter().zip(expect) {
+            assert_eq!(
+                g.map(f64::to_bits),
+                e.map(f64::to_bits),
+                "design {id}: {got:?} vs {json}"
+            );
+        }
+        q_hold.push(row[9].f64().unwrap());
+    }
+    // The corner changes Q_grasp (it lowers r_min for the 40 mm object); the actuation changes
+    // Q_hold: the held cable holds harder than the constant tension.
+    assert_ne!(rows[0][6], rows[1][6]);
+    assert!(q_hold[2] > q_hold[0] && q_hold[4] > q_hold[0], "{q_hold:?}");
+    let csv = std::fs::read_to_string(out.join("part-1-of-1.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .nth(4)
+            .unwrap()
+            .starts_with("3,elastic_cable,true,40.0,"),
+        "{csv}"
+    );
+}
