@@ -23,25 +23,34 @@
 //! values = [4.0, 5.0, 6.0]
 //!
 //! [[vary]]
+//! key = "hand.actuation"                        # a name: listed values only
+//! values = ["constant_tension", "locked"]
+//!
+//! [[vary]]
 //! key = "hand.cable_tension_n"
-//! sample = { from = 15.0, to = 30.0 }           # a coordinate of the Latin hypercube
+//! sample = { from = 15.0, to = 30.0 }           # a coordinate of the sampled points
 //!
 //! [sampling]
-//! method = "latin_hypercube"
-//! samples = 20
+//! method = "sobol"                              # or "latin_hypercube"
+//! samples = 64                                  # Sobol: at most 2^16, a 32-bit seed
 //! seed = 1
 //! ```
+//!
+//! Keys are the scenario file's, in its units (mm, deg, N, N·mm/rad as their names say; SI inside
+//! the model). Numbers vary by `values`, `range` or `sample`; the two keys that are not numbers,
+//! `hand.actuation` and `hand.fingertip_corner`, by `values` only, and are Utf8 and Boolean
+//! columns in the output.
 //!
 //! | file | what |
 //! |---|---|
 //! | [`file`](mod@file) | the sweep file and its validation |
-//! | [`keys`] | the scenario keys a sweep can set, and setting them |
+//! | [`keys`] | the scenario keys a sweep can set (numbers, names, flags), and setting them |
 //! | `totals` | fixed totals with a varying split |
-//! | `designs` | the deterministic design order, the Latin hypercube |
+//! | `designs` | the deterministic design order, the Latin hypercube and the Sobol points |
 //! | [`evaluate`] | one design's numbers and status |
-//! | `output` | the Parquet and CSV parts, streamed |
+//! | `output` | the Parquet and CSV parts, streamed, an input column of its key's type |
 //! | [`run`] | shards, resume, progress |
-//! | [`table`] | the parts read back as one table; rows written out |
+//! | [`table`] | the parts read back as one table (text and boolean columns carried); rows written out |
 //! | [`pareto`] | the Pareto front over Q_grasp, Q_hold and secondary objectives |
 
 mod designs;
