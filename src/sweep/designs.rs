@@ -1,28 +1,116 @@
 //! The designs of a sweep, in their deterministic order: the Cartesian product of the listed
-//! values and ranges (the first `[[vary]]` entry varying slowest), crossed with one Latin
-//! hypercube over the sampled keys. `design_id = p × S + s` for product index `p` and sample
+//! values and ranges (the first `[[vary]]` entry varying slowest), crossed with one set of
+//! sampled points over the sampled keys: a Latin hypercube or a scrambled Sobol sequence. `design_id = p × S + s` for product index `p` and sample
 //! index `s` of `S` samples. A design is computed from its id alone, so no list of designs is
 //! ever held in memory.
 
-use super::keys::ScenarioKey;
+use super::keys::{Input, Kind, ScenarioKey};
 use super::Sweep;
 use crate::model::{Scenario, ScenarioError};
 use rand_chacha::rand_core::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use toml_edit::Item;
 
-/// The Latin hypercube's size and seed (`[sampling]`).
+/// How the sampled keys' points are drawn (`[sampling] method`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Method {
+    /// A seeded Latin hypercube: one point per 1/n stratum of each key.
+    LatinHypercube,
+    /// Burley's Owen-scrambled Sobol sequence, seeded: low discrepancy in every prefix of
+    /// 2^k points.
+    Sobol,
+}
+
+impl Method {
+    /// Every method, by its name in sweep files.
+    pub(super) const ALL: [(&'static str, Method); 2] = [
+        ("latin_hypercube", Method::LatinHypercube),
+        ("sobol", Method::Sobol),
+    ];
+
+    /// The method of a name in a sweep file.
+    pub(super) fn named(name: &str) -> Option<Method> {
+        Method::ALL
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, m)| *m)
+    }
+
+    /// The names, for messages: `"latin_hypercube", "sobol"`.
+    pub(super) fn names() -> String {
+        let n: Vec<String> = Method::ALL.iter().map(|(n, _)| format!("{n:?}")).collect();
+        n.join(", ")
+    }
+}
+
+/// The most samples of a Sobol sweep: `sobol_burley`'s sequence length, 2^16.
+pub(super) const SOBOL_MAX_SAMPLES: u64 = 1 << 16;
+
+/// The most sampled keys of a Sobol sweep: `sobol_burley`'s dimensions (256).
+pub(super) const SOBOL_MAX_DIMS: usize = sobol_burley::NUM_DIMENSIONS as usize;
+
+/// The sampling's method, size and seed (`[sampling]`).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Sampling {
+    pub(super) method: Method,
     pub(super) samples: u64,
     pub(super) seed: u64,
+}
+
+/// The sampled points, in the unit cube: the Latin hypercube's held, `[sample][sampled key]`;
+/// the Sobol sequence's computed when asked for (a call per coordinate).
+#[derive(Clone, Debug)]
+pub(super) enum Points {
+    /// A Latin hypercube of `dims` dimensions, row-major.
+    Lhs {
+        /// The sampled keys.
+        dims: usize,
+        /// `[sample × dims + dim]`.
+        values: Vec<f64>,
+    },
+    /// `sobol_burley::sample(s, dim, seed)`: f32 coordinates in [0, 1), exact in f64.
+    Sobol {
+        /// The scramble's seed.
+        seed: u32,
+    },
+}
+
+impl Points {
+    /// The points of a sampling over `dims` sampled keys (a validated sampling: a Sobol seed
+    /// that fits 32 bits, at most [`SOBOL_MAX_DIMS`] keys).
+    pub(super) fn of(sampling: Sampling, dims: usize) -> Points {
+        match sampling.method {
+            Method::LatinHypercube => Points::Lhs {
+                dims,
+                values: latin_hypercube(sampling.samples, dims, sampling.seed),
+            },
+            Method::Sobol => Points::Sobol {
+                seed: u32::try_from(sampling.seed).unwrap_or(u32::MAX),
+            },
+        }
+    }
+
+    /// Coordinate `dim` of sample `s`, in [0, 1).
+    pub(super) fn coordinate(&self, s: u64, dim: usize) -> f64 {
+        match self {
+            Points::Lhs { dims, values } => values[s as usize * dims + dim],
+            Points::Sobol { seed } => f64::from(sobol(s, dim, *seed)),
+        }
+    }
+}
+
+/// Coordinate `dim` of point `s` of the Sobol sequence scrambled with `seed` (s < 2^16, dim <
+/// 256: the validated sweep's bounds).
+pub(super) fn sobol(s: u64, dim: usize, seed: u32) -> f32 {
+    sobol_burley::sample(s as u32, dim as u32, seed)
 }
 
 /// How one input varies.
 #[derive(Clone, Debug)]
 pub(super) enum Spec {
-    /// Listed values, or a range's values.
-    Values(Vec<f64>),
-    /// A coordinate of the Latin hypercube, scaled to `[from, to)`.
+    /// Listed values (numbers, names or flags, as the key takes), or a range's values.
+    Values(Vec<Input>),
+    /// A coordinate of the sampled points, scaled to `[from, to)`.
     Sample {
         /// Lower end.
         from: f64,
@@ -32,13 +120,14 @@ pub(super) enum Spec {
 }
 
 impl Spec {
-    /// The least and greatest value.
+    /// The least and greatest number (infinite without numbers).
     pub(super) fn bounds(&self) -> (f64, f64) {
         match self {
             Spec::Values(v) => v
                 .iter()
+                .filter_map(Input::as_f64)
                 .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
-                    (lo.min(*x), hi.max(*x))
+                    (lo.min(x), hi.max(x))
                 }),
             Spec::Sample { from, to } => (*from, *to),
         }
@@ -135,6 +224,21 @@ impl Sweep {
             .count()
     }
 
+    /// What values each input column takes, in [`Sweep::input_columns`] order: a fraction's and
+    /// a fixed total's are numbers.
+    pub fn input_kinds(&self) -> Vec<Kind> {
+        let mut kinds: Vec<Kind> = (self.varies.iter())
+            .map(|v| match &v.target {
+                Target::Scenario(k) => k.kind(),
+                Target::Fraction(_) => Kind::Number,
+            })
+            .collect();
+        for t in &self.totals {
+            kinds.extend(t.derived().map(|_| Kind::Number));
+        }
+        kinds
+    }
+
     /// The names of the input columns: the `[[vary]]` keys in file order, then the keys the
     /// fixed totals derive (a fraction's first key, the remainder).
     pub fn input_columns(&self) -> Vec<String> {
@@ -146,21 +250,20 @@ impl Sweep {
     }
 
     /// The value of each `[[vary]]` entry in design `id`.
-    fn varied(&self, id: u64) -> Vec<f64> {
-        let dims = self.sampled_dims();
-        let (mut p, s) = (id / self.samples, (id % self.samples) as usize);
-        let mut out = vec![0.0; self.varies.len()];
+    fn varied(&self, id: u64) -> Vec<Input> {
+        let (mut p, s) = (id / self.samples, id % self.samples);
+        let mut out = vec![Input::Number(0.0); self.varies.len()];
         for (i, v) in self.varies.iter().enumerate().rev() {
             if let Spec::Values(x) = &v.spec {
                 let n = x.len() as u64;
-                out[i] = x[(p % n) as usize];
+                out[i] = x[(p % n) as usize].clone();
                 p /= n;
             }
         }
         let mut m = 0;
         for (i, v) in self.varies.iter().enumerate() {
             if let Spec::Sample { from, to } = v.spec {
-                out[i] = from + (to - from) * self.lhs[s * dims + m];
+                out[i] = Input::Number(from + (to - from) * self.points.coordinate(s, m));
                 m += 1;
             }
         }
@@ -168,26 +271,31 @@ impl Sweep {
     }
 
     /// Design `id`'s inputs (in [`Sweep::input_columns`] order) and the scenario keys it sets.
-    pub(super) fn design(&self, id: u64) -> (Vec<f64>, Vec<(ScenarioKey, f64)>) {
+    pub(super) fn design(&self, id: u64) -> (Vec<Input>, Vec<(ScenarioKey, Input)>) {
         let varied = self.varied(id);
         let mut inputs = varied.clone();
-        let mut edits: Vec<(ScenarioKey, f64)> = Vec::new();
+        let mut edits: Vec<(ScenarioKey, Input)> = Vec::new();
         for (v, x) in self.varies.iter().zip(&varied) {
             if let Target::Scenario(k) = &v.target {
-                edits.push((k.clone(), *x));
+                edits.push((k.clone(), x.clone()));
             }
         }
         for (t_index, t) in self.totals.iter().enumerate() {
             let fraction = self.varies.iter().zip(&varied).find_map(|(v, x)| {
-                matches!(v.target, Target::Fraction(i) if i == t_index).then_some(*x)
+                matches!(v.target, Target::Fraction(i) if i == t_index)
+                    .then(|| x.as_f64())
+                    .flatten()
             });
             let parts = t.parts(fraction, |k| {
-                edits.iter().find(|(e, _)| e == k).map(|(_, x)| *x)
+                edits
+                    .iter()
+                    .find(|(e, _)| e == k)
+                    .and_then(|(_, x)| x.as_f64())
             });
             for (k, x) in t.keys.iter().zip(parts) {
                 if t.derives(k) {
-                    inputs.push(x);
-                    edits.push((k.clone(), x));
+                    inputs.push(Input::Number(x));
+                    edits.push((k.clone(), Input::Number(x)));
                 }
             }
         }
@@ -197,43 +305,52 @@ impl Sweep {
     /// The base scenario's own value of each input, in [`Sweep::input_columns`] order: a key's
     /// value in the base, a fraction's `keys[0] / total` (the base need not be one of the
     /// designs; `None` where the base has no such value).
-    pub fn base_inputs(&self) -> Vec<Option<f64>> {
-        let mut out: Vec<Option<f64>> = self
+    pub fn base_inputs(&self) -> Vec<Option<Input>> {
+        let mut out: Vec<Option<Input>> = self
             .varies
             .iter()
             .map(|v| match &v.target {
-                Target::Scenario(k) => k.get(&self.base_doc),
+                Target::Scenario(k) => k.get_input(&self.base_doc),
                 Target::Fraction(i) => {
                     let t = &self.totals[*i];
-                    t.base.first().map(|b| b / t.total)
+                    t.base.first().map(|b| Input::Number(b / t.total))
                 }
             })
             .collect();
         for t in &self.totals {
-            out.extend(t.derived().map(|k| k.get(&self.base_doc)));
+            out.extend(t.derived().map(|k| k.get_input(&self.base_doc)));
         }
         out
     }
 
-    /// The base scenario's value of a scenario key written as in a sweep file (e.g.
-    /// `hand.phalanx_lengths_mm[1]`); `None` for an unknown key.
+    /// The base scenario's number of a scenario key written as in a sweep file (e.g.
+    /// `hand.phalanx_lengths_mm[1]`); `None` for an unknown key or one that is not a number.
     pub fn base_value(&self, key: &str) -> Option<f64> {
         let k = ScenarioKey::parse(key, self.base.hand.phalanges()).ok()?;
         k.get(&self.base_doc)
     }
 
     /// The values of design `id`'s inputs, in [`Sweep::input_columns`] order.
-    pub fn inputs(&self, id: u64) -> Vec<f64> {
+    pub fn inputs(&self, id: u64) -> Vec<Input> {
         self.design(id).0
     }
 
     /// Design `id` as a scenario file: the base scenario's text with the design's keys set (its
-    /// comments and layout kept) and `-design-<id>` appended to its name.
+    /// comments and layout kept) and `-design-<id>` appended to its name. A design that sets
+    /// `hand.actuation` to other than `"elastic_cable"` has no `hand.cable_stiffness_n_per_mm`
+    /// (the key is used only with the elastic cable).
     pub fn scenario_text(&self, id: u64) -> String {
         let mut doc = self.base_doc.clone();
         let n = self.base.hand.phalanges();
-        for (k, x) in self.design(id).1 {
+        let edits = self.design(id).1;
+        for (k, x) in &edits {
             k.set(&mut doc, x, n);
+        }
+        let elastic = Input::Text("elastic_cable".into());
+        if edits.iter().any(|(k, x)| k.is_actuation() && *x != elastic) {
+            if let Some(hand) = doc.get_mut("hand").and_then(Item::as_table_like_mut) {
+                hand.remove("cable_stiffness_n_per_mm");
+            }
         }
         let name = format!("{}-design-{id}", self.base.name);
         match doc.get_mut("name").and_then(toml_edit::Item::as_value_mut) {

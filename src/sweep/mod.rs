@@ -23,25 +23,34 @@
 //! values = [4.0, 5.0, 6.0]
 //!
 //! [[vary]]
+//! key = "hand.actuation"                        # a name: listed values only
+//! values = ["constant_tension", "locked"]
+//!
+//! [[vary]]
 //! key = "hand.cable_tension_n"
-//! sample = { from = 15.0, to = 30.0 }           # a coordinate of the Latin hypercube
+//! sample = { from = 15.0, to = 30.0 }           # a coordinate of the sampled points
 //!
 //! [sampling]
-//! method = "latin_hypercube"
-//! samples = 20
+//! method = "sobol"                              # or "latin_hypercube"
+//! samples = 64                                  # Sobol: at most 2^16, a 32-bit seed
 //! seed = 1
 //! ```
+//!
+//! Keys are the scenario file's, in its units (mm, deg, N, N·mm/rad as their names say; SI inside
+//! the model). Numbers vary by `values`, `range` or `sample`; the two keys that are not numbers,
+//! `hand.actuation` and `hand.fingertip_corner`, by `values` only, and are Utf8 and Boolean
+//! columns in the output.
 //!
 //! | file | what |
 //! |---|---|
 //! | [`file`](mod@file) | the sweep file and its validation |
-//! | [`keys`] | the scenario keys a sweep can set, and setting them |
+//! | [`keys`] | the scenario keys a sweep can set (numbers, names, flags), and setting them |
 //! | `totals` | fixed totals with a varying split |
-//! | `designs` | the deterministic design order, the Latin hypercube |
+//! | `designs` | the deterministic design order, the Latin hypercube and the Sobol points |
 //! | [`evaluate`] | one design's numbers and status |
-//! | `output` | the Parquet and CSV parts, streamed |
+//! | `output` | the Parquet and CSV parts, streamed, an input column of its key's type |
 //! | [`run`] | shards, resume, progress |
-//! | [`table`] | the parts read back as one table; rows written out |
+//! | [`table`] | the parts read back as one table (text and boolean columns carried); rows written out |
 //! | [`pareto`] | the Pareto front over Q_grasp, Q_hold and secondary objectives |
 
 mod designs;
@@ -56,6 +65,7 @@ mod totals;
 
 pub use evaluate::{evaluate_scenario, DesignMetrics, DesignResult, Status, Weakest};
 pub use file::{sha256_hex, DESIGN_LIMIT};
+pub use keys::{Input, Kind};
 pub use pareto::{pareto_front, Front, Objective, PaperHand, Sense};
 pub use run::{run_sweep, RunRequest, RunSummary, Shard};
 pub use table::{ParetoError, Selection, SweepTable};
@@ -82,10 +92,10 @@ pub struct Sweep {
     pub weakest: bool,
     varies: Vec<Vary>,
     totals: Vec<FixedTotal>,
-    /// The Latin hypercube's samples (1 without sampled keys).
+    /// The samples of the sampled keys (1 without sampled keys).
     samples: u64,
-    /// The hypercube, `[sample][sampled key]` in the unit cube.
-    lhs: Vec<f64>,
+    /// The sampled points in the unit cube (Latin hypercube or Sobol).
+    points: designs::Points,
 }
 
 /// A sweep that cannot be read, is invalid, or whose output cannot be written.
