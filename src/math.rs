@@ -102,6 +102,72 @@ where
     Some(if fc > fd { (c, fc) } else { (d, fd) })
 }
 
+/// [`golden_max`] on two threads, with the same result bit for bit: it compares the same points
+/// in the same order, but evaluates each point the search needs together with a guess at the
+/// next one, and the first two points together. The guess is that the new point turns out as
+/// the last one did (better or worse than the point kept); a right guess saves a whole
+/// evaluation's wait, a wrong one costs the second thread's time. For expensive `f` (a whole
+/// force-displacement curve per point).
+pub fn golden_max_par<F>(f: F, a: f64, b: f64, xtol: f64) -> Option<(f64, f64)>
+where
+    F: Fn(f64) -> Option<f64> + Sync,
+{
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (a, b);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (fc0, fd0) = rayon::join(|| f(c), || f(d));
+    let (mut fc, mut fd) = (fc0?, fd0?);
+    // The guessed point and its value, from the last evaluation round.
+    let mut guess: Option<(f64, Option<f64>)> = None;
+    // Whether the last new point was the better of the two inside.
+    let mut better = false;
+    // f at `x` (the guess's value when it was `x`), with `next`, the guess at the point needed
+    // after it, evaluated alongside.
+    let eval = |x: f64, next: f64, guess: &mut Option<(f64, Option<f64>)>| {
+        if let Some((gx, gf)) = guess.take() {
+            if gx.to_bits() == x.to_bits() {
+                return gf;
+            }
+        }
+        let (fx, fg) = rayon::join(|| f(x), || f(next));
+        *guess = Some((next, fg));
+        fx
+    };
+    while (b - a).abs() > xtol {
+        if fc > fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            // Better, the next step shrinks to [a, d] and needs a new c; worse, to [c, b] and
+            // needs a new d.
+            let next = if better {
+                d - g * (d - a)
+            } else {
+                c + g * (b - c)
+            };
+            fc = eval(c, next, &mut guess)?;
+            better = fc > fd;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            // Better, the next step shrinks to [c, b] and needs a new d; worse, to [a, d] and
+            // needs a new c.
+            let next = if better {
+                c + g * (b - c)
+            } else {
+                d - g * (d - a)
+            };
+            fd = eval(d, next, &mut guess)?;
+            better = fd >= fc;
+        }
+    }
+    Some(if fc > fd { (c, fc) } else { (d, fd) })
+}
+
 /// Linear interpolation at `x` of points sorted by x, each read as (x, y) by `xy`; `None`
 /// outside [first x, last x].
 pub fn interpolate<T>(points: &[T], x: f64, xy: impl Fn(&T) -> (f64, f64)) -> Option<f64> {
@@ -187,6 +253,21 @@ mod tests {
     fn golden_finds_parabola_peak() {
         let (x, fx) = golden_max(|x| Some(1.0 - (x - 0.3) * (x - 0.3)), 0.0, 1.0, 1e-9).unwrap();
         assert!((x - 0.3).abs() < 1e-6 && (fx - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn golden_on_two_threads_is_golden_bit_for_bit() {
+        // A kinked, asymmetric function, so that the search goes both ways.
+        let f = |x: f64| Some(-(x - 0.3).abs() - 0.2 * (x - 0.3).max(0.0) + (7.0 * x).sin() * 1e-3);
+        for (a, b) in [(0.0, 1.0), (-2.0, 0.31), (0.29, 5.0)] {
+            let seq = golden_max(f, a, b, 1e-9).unwrap();
+            let par = golden_max_par(f, a, b, 1e-9).unwrap();
+            assert_eq!(
+                (seq.0.to_bits(), seq.1.to_bits()),
+                (par.0.to_bits(), par.1.to_bits())
+            );
+        }
+        assert_eq!(golden_max_par(|_| None, 0.0, 1.0, 1e-9), None);
     }
 
     #[test]

@@ -1,7 +1,7 @@
 //! F_h over a set of directions and Q_hold (Eq. 2), and the weakest pull direction.
 
 use super::{hold_curve, HoldCurve, HoldOptions};
-use crate::math::{golden_max, Vec2};
+use crate::math::{golden_max_par, Vec2};
 use crate::model::{AnalysisSpec, Contacts};
 use crate::progress::Progress;
 use crate::statics::grasp::Grasp;
@@ -237,12 +237,12 @@ fn grid_f_h(
 }
 
 /// The smallest F_h in `(lo, hi)` below the grid's minimum `(w_min, f_min)`, to `tol_rad`, by
-/// golden section. F_h(W) is taken to be unimodal in the bracket, as golden section assumes; where
+/// golden section (two directions at a time, [`golden_max_par`]). F_h(W) is taken to be unimodal in the bracket, as golden section assumes; where
 /// the grid point is the bracket's end, one direction `tol_rad` inside then tells whether F_h
 /// falls away from it at all: if not, the grid point is the minimum, without a search that could
 /// only converge onto it.
 fn refine_minimum(
-    f_h: &dyn Fn(f64) -> f64,
+    f_h: &(dyn Fn(f64) -> f64 + Sync),
     (lo, hi): (f64, f64),
     (w_min, f_min): (f64, f64),
     tol_rad: f64,
@@ -260,7 +260,7 @@ fn refine_minimum(
             return (w_min, f_min);
         }
     }
-    match golden_max(|w| Some(-f_h(w)), lo, hi, tol_rad) {
+    match golden_max_par(|w| Some(-f_h(w)), lo, hi, tol_rad) {
         Some((w, negf)) if -negf < f_min => (w, -negf),
         _ => (w_min, f_min),
     }
