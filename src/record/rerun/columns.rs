@@ -1,8 +1,8 @@
-//! The file's samples, kept as columns and sent once at the end (`send_columns`): one chunk per
-//! entity instead of one row per entity and sample, so that writing the `.rrd` costs little
+//! The file's samples, kept as columns and sent in batches of [`ROWS_PER_BATCH`]
+//! (`send_columns`): one chunk per entity and batch instead of one row per entity and sample, so that writing the `.rrd` costs little
 //! beside the pull. The styling that does not change (colours, radii, labels) is logged static.
 
-use super::{outline_color, p, ARROW_MM_PER_N};
+use super::{outline_color, p, Outline, ARROW_MM_PER_N};
 use crate::rig::RigSample;
 use re_sdk_types::archetypes::{Arrows2D, Ellipses2D, LineStrips2D, Points2D, Scalars};
 use re_sdk_types::components::Color;
@@ -15,7 +15,7 @@ pub(super) struct Columns {
     t_s: Vec<f64>,
     u_um: Vec<i64>,
     /// Per phalanx entity: one outline per sample.
-    outlines: Vec<(String, Vec<Vec<[f32; 2]>>)>,
+    outlines: Vec<(&'static str, Vec<Outline>)>,
     disc: Vec<[f32; 2]>,
     carriage: Vec<[f32; 2]>,
     /// The touching contacts of all samples, flattened, and how many each sample has.
@@ -32,29 +32,58 @@ pub(super) struct Columns {
     /// Per finger and joint plot entity: the cable tension (N) or the spring torque (N·mm) at
     /// every sample.
     drive: Vec<(String, Vec<f64>)>,
+    /// The last sample's displacement (µm), kept across batches.
+    last_u_um: Option<i64>,
+    /// The static styling has been sent with the first batch.
+    styled: bool,
 }
+
+/// Samples kept before they are sent as one batch of columns: the recording's background
+/// threads encode and write a batch while the pull goes on.
+pub(super) const ROWS_PER_BATCH: usize = 1024;
 
 impl Columns {
     /// The last sample's displacement (µm), if any.
     pub(super) fn last_u_um(&self) -> Option<i64> {
-        self.u_um.last().copied()
+        self.last_u_um
+    }
+
+    /// Samples kept and not yet sent.
+    pub(super) fn len(&self) -> usize {
+        self.t_s.len()
+    }
+
+    /// Forget the sent samples, keeping the entities.
+    fn clear_rows(&mut self) {
+        self.t_s.clear();
+        self.u_um.clear();
+        self.outlines.iter_mut().for_each(|(_, c)| c.clear());
+        self.disc.clear();
+        self.carriage.clear();
+        self.contact_points.clear();
+        self.contact_arrows.clear();
+        self.contact_counts.clear();
+        self.force_rig.clear();
+        self.static_t_s.clear();
+        self.static_u_um.clear();
+        self.force_static.clear();
+        self.phalanx_forces.iter_mut().for_each(|(_, c)| c.clear());
+        self.drive.iter_mut().for_each(|(_, c)| c.clear());
     }
 
     /// Keep one sample: its phalanx outlines and the static force at its displacement.
     pub(super) fn push(
         &mut self,
         s: &RigSample,
-        outlines: Vec<(String, Vec<[f32; 2]>)>,
+        outlines: Vec<(&'static str, Outline)>,
         static_force_n: Option<f64>,
     ) {
         let u_um = (s.u_m * 1e6).round() as i64;
+        self.last_u_um = Some(u_um);
         self.t_s.push(s.t_s);
         self.u_um.push(u_um);
         if self.outlines.is_empty() {
-            self.outlines = outlines
-                .iter()
-                .map(|(e, _)| (e.clone(), Vec::new()))
-                .collect();
+            self.outlines = outlines.iter().map(|(e, _)| (*e, Vec::new())).collect();
         }
         for ((_, column), (_, outline)) in self.outlines.iter_mut().zip(outlines) {
             column.push(outline);
@@ -81,37 +110,45 @@ impl Columns {
             self.static_u_um.push(u_um);
             self.force_static.push(f);
         }
-        let forces = s.contacts.iter().enumerate().flat_map(|(fi, side)| {
-            side.iter().enumerate().map(move |(j, c)| {
-                (
-                    format!("plots/contacts/{}{}", ["L", "R"][fi], j + 1),
-                    c.force_n,
-                )
-            })
-        });
         if self.phalanx_forces.is_empty() {
-            self.phalanx_forces = forces.clone().map(|(e, _)| (e, Vec::new())).collect();
+            // The entities, named once from the first sample.
+            self.phalanx_forces = s
+                .contacts
+                .iter()
+                .enumerate()
+                .flat_map(|(fi, side)| {
+                    (0..side.len()).map(move |j| {
+                        let name = format!("plots/contacts/{}{}", ["L", "R"][fi], j + 1);
+                        (name, Vec::new())
+                    })
+                })
+                .collect();
+            self.drive = Self::drive_entities(s)
+                .into_iter()
+                .map(|e| (e, Vec::new()))
+                .collect();
         }
-        for ((_, column), (_, f)) in self.phalanx_forces.iter_mut().zip(forces) {
+        let forces = s.contacts.iter().flatten().map(|c| c.force_n);
+        for ((_, column), f) in self.phalanx_forces.iter_mut().zip(forces) {
             column.push(f);
         }
-        let drive = Self::drive_values(s);
-        if self.drive.is_empty() {
-            self.drive = drive.iter().map(|(e, _)| (e.clone(), Vec::new())).collect();
-        }
-        for ((_, column), (_, v)) in self.drive.iter_mut().zip(drive) {
+        let drive = (0..2).flat_map(|fi| {
+            let springs = s.spring_torques_nm[fi].iter().map(|t| t * 1e3);
+            std::iter::once(s.cable_tension_n[fi]).chain(springs)
+        });
+        for ((_, column), v) in self.drive.iter_mut().zip(drive) {
             column.push(v);
         }
     }
 
-    /// The cable tension of each finger (N) and the torque of each joint's spring (N·mm), by
-    /// plot entity.
-    fn drive_values(s: &RigSample) -> Vec<(String, f64)> {
+    /// The plot entities of each finger's cable tension (N) and its joints' spring torques
+    /// (N·mm), in the order `push` fills them.
+    fn drive_entities(s: &RigSample) -> Vec<String> {
         let mut out = Vec::new();
         for (fi, side) in ["L", "R"].into_iter().enumerate() {
-            out.push((format!("plots/cable/{side}"), s.cable_tension_n[fi]));
-            for (j, t) in s.spring_torques_nm[fi].iter().enumerate() {
-                out.push((format!("plots/springs/{side}{}", j + 1), t * 1e3));
+            out.push(format!("plots/cable/{side}"));
+            for j in 0..s.spring_torques_nm[fi].len() {
+                out.push(format!("plots/springs/{side}{}", j + 1));
             }
         }
         out
@@ -125,8 +162,67 @@ impl Columns {
         ]
     }
 
-    /// Send every column to `rec`, with the rig view's static styling.
+    /// Send the kept samples to `rec` as columns (with the rig view's static styling the first
+    /// time), and forget them.
     pub(super) fn send(
+        &mut self,
+        rec: &RecordingStream,
+        radius_mm: f32,
+        pull: [f32; 2],
+    ) -> RecordingStreamResult<()> {
+        if !self.styled {
+            self.send_styling(rec)?;
+            self.styled = true;
+        }
+        let n = self.t_s.len();
+        if n > 0 {
+            self.send_rig(rec, radius_mm, pull)?;
+            self.send_plots(rec)?;
+        }
+        self.clear_rows();
+        Ok(())
+    }
+
+    /// What does not change: colours, radii, the pull's label.
+    fn send_styling(&self, rec: &RecordingStream) -> RecordingStreamResult<()> {
+        for (entity, _) in &self.outlines {
+            rec.log_static(
+                *entity,
+                &LineStrips2D::update_fields()
+                    .with_radii([0.4])
+                    .with_colors([outline_color(entity)]),
+            )?;
+        }
+        rec.log_static(
+            "rig/disc",
+            &Ellipses2D::update_fields().with_colors([Color::from_rgb(240, 200, 40)]),
+        )?;
+        rec.log_static(
+            "rig/carriage",
+            &Points2D::update_fields()
+                .with_radii([2.0])
+                .with_colors([Color::from_rgb(0, 0, 0)]),
+        )?;
+        rec.log_static(
+            "rig/contacts",
+            &Points2D::update_fields()
+                .with_radii([1.5])
+                .with_colors([Color::from_rgb(255, 0, 0)]),
+        )?;
+        rec.log_static(
+            "rig/contact_forces",
+            &Arrows2D::update_fields().with_colors([Color::from_rgb(255, 120, 0)]),
+        )?;
+        rec.log_static(
+            "rig/pull",
+            &Arrows2D::update_fields()
+                .with_colors([Color::from_rgb(0, 160, 0)])
+                .with_labels(["pull"]),
+        )
+    }
+
+    /// The rig view's columns: phalanges, disc, carriage, contacts, pull.
+    fn send_rig(
         &self,
         rec: &RecordingStream,
         radius_mm: f32,
@@ -136,89 +232,43 @@ impl Columns {
         let times = || Self::times(&self.t_s, &self.u_um);
         let unit = || std::iter::repeat_n(1usize, n);
         for (entity, strips) in &self.outlines {
-            rec.log_static(
-                entity.as_str(),
-                &LineStrips2D::update_fields()
-                    .with_radii([0.4])
-                    .with_colors([outline_color(entity)]),
-            )?;
-            rec.send_columns(
-                entity.as_str(),
-                times(),
-                LineStrips2D::new(strips.clone()).columns(unit())?,
-            )?;
+            let strips = strips.iter().map(|o| o.to_vec());
+            rec.send_columns(*entity, times(), LineStrips2D::new(strips).columns(unit())?)?;
         }
-        rec.log_static(
-            "rig/disc",
-            &Ellipses2D::update_fields().with_colors([Color::from_rgb(240, 200, 40)]),
-        )?;
         let discs = Ellipses2D::from_centers_and_half_sizes(
             self.disc.clone(),
             vec![(radius_mm, radius_mm); n],
         );
         rec.send_columns("rig/disc", times(), discs.columns(unit())?)?;
-        rec.log_static(
-            "rig/carriage",
-            &Points2D::update_fields()
-                .with_radii([2.0])
-                .with_colors([Color::from_rgb(0, 0, 0)]),
-        )?;
         rec.send_columns(
             "rig/carriage",
             times(),
             Points2D::new(self.carriage.clone()).columns(unit())?,
         )?;
-        self.send_contacts(rec, &times)?;
-        rec.log_static(
-            "rig/pull",
-            &Arrows2D::update_fields()
-                .with_colors([Color::from_rgb(0, 160, 0)])
-                .with_labels(["pull"]),
-        )?;
-        let arrows = Arrows2D::from_vectors(vec![pull; n]).with_origins(self.carriage.clone());
-        rec.send_columns("rig/pull", times(), arrows.columns(unit())?)?;
-        self.send_plots(rec, &times)
-    }
-
-    /// The contact points and their force arrows: a varying number per sample.
-    fn send_contacts(
-        &self,
-        rec: &RecordingStream,
-        times: &dyn Fn() -> [TimeColumn; 2],
-    ) -> RecordingStreamResult<()> {
         let counts = self.contact_counts.iter().copied();
-        rec.log_static(
-            "rig/contacts",
-            &Points2D::update_fields()
-                .with_radii([1.5])
-                .with_colors([Color::from_rgb(255, 0, 0)]),
-        )?;
         let points = Points2D::new(self.contact_points.clone());
         rec.send_columns("rig/contacts", times(), points.columns(counts.clone())?)?;
-        rec.log_static(
-            "rig/contact_forces",
-            &Arrows2D::update_fields().with_colors([Color::from_rgb(255, 120, 0)]),
-        )?;
         let arrows = Arrows2D::from_vectors(self.contact_arrows.clone())
             .with_origins(self.contact_points.clone());
-        rec.send_columns("rig/contact_forces", times(), arrows.columns(counts)?)
+        rec.send_columns("rig/contact_forces", times(), arrows.columns(counts)?)?;
+        let arrows = Arrows2D::from_vectors(vec![pull; n]).with_origins(self.carriage.clone());
+        rec.send_columns("rig/pull", times(), arrows.columns(unit())?)
     }
 
     /// The plots: load cell, static model, each phalanx's contact force, the cable tensions and
     /// the spring torques.
-    fn send_plots(
-        &self,
-        rec: &RecordingStream,
-        times: &dyn Fn() -> [TimeColumn; 2],
-    ) -> RecordingStreamResult<()> {
+    fn send_plots(&self, rec: &RecordingStream) -> RecordingStreamResult<()> {
+        let times = || Self::times(&self.t_s, &self.u_um);
         let scalars = |v: &[f64]| Scalars::new(v.iter().copied()).columns_of_unit_batches();
         rec.send_columns("plots/force/rig", times(), scalars(&self.force_rig)?)?;
-        let static_times = Self::times(&self.static_t_s, &self.static_u_um);
-        rec.send_columns(
-            "plots/force/static",
-            static_times,
-            scalars(&self.force_static)?,
-        )?;
+        if !self.force_static.is_empty() {
+            let static_times = Self::times(&self.static_t_s, &self.static_u_um);
+            rec.send_columns(
+                "plots/force/static",
+                static_times,
+                scalars(&self.force_static)?,
+            )?;
+        }
         for (entity, values) in self.phalanx_forces.iter().chain(&self.drive) {
             rec.send_columns(entity.as_str(), times(), scalars(values)?)?;
         }

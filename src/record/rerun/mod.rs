@@ -19,12 +19,12 @@ use super::QUASI_STATIC_END_KEY;
 use super::{phalanx_rgb, HANDRIG_VERSION, RAPIER_VERSION};
 use super::{publish, temp_path, Format, Outcome, Published, RecordError, Recorder};
 use crate::math::Vec2;
-use crate::model::{ContactEvent, Hand, Side};
+use crate::model::{ContactEvent, Hand, Side, MAX_PHALANGES};
 use crate::rig::{RigSample, SampleSink};
 use crate::statics::HoldCurve;
 mod columns;
 
-use columns::Columns;
+use columns::{Columns, ROWS_PER_BATCH};
 use re_sdk_types::archetypes::{
     Arrows2D, Boxes2D, Ellipses2D, LineStrips2D, Points2D, Scalars, SeriesLines, TextDocument,
 };
@@ -115,6 +115,33 @@ fn replay_range_um(outcome: &Outcome, last_u_um: Option<i64>) -> Option<[i64; 2]
 
 /// The replay's speed on the displacement timeline (µm per second of viewing): 10 mm/s.
 const REPLAY_UM_PER_S: f64 = 10_000.0;
+
+/// A phalanx's closed outline in view points.
+type Outline = [[f32; 2]; 5];
+
+/// The phalanx entities by finger (left, right) and phalanx.
+const PHALANX_ENTITIES: [[&str; MAX_PHALANGES]; 2] = [
+    [
+        "rig/phalanges/L1",
+        "rig/phalanges/L2",
+        "rig/phalanges/L3",
+        "rig/phalanges/L4",
+        "rig/phalanges/L5",
+        "rig/phalanges/L6",
+        "rig/phalanges/L7",
+        "rig/phalanges/L8",
+    ],
+    [
+        "rig/phalanges/R1",
+        "rig/phalanges/R2",
+        "rig/phalanges/R3",
+        "rig/phalanges/R4",
+        "rig/phalanges/R5",
+        "rig/phalanges/R6",
+        "rig/phalanges/R7",
+        "rig/phalanges/R8",
+    ],
+];
 
 /// A point in the view: mm, y logged as −y (Rerun's 2D views point y down).
 fn p(v: Vec2) -> [f32; 2] {
@@ -289,7 +316,7 @@ impl RrdRecorder {
 
     /// The phalanx outlines by forward kinematics from the sample's joint angles: (entity path,
     /// closed outline in view points).
-    fn outlines(&self, s: &RigSample) -> Vec<(String, Vec<[f32; 2]>)> {
+    fn outlines(&self, s: &RigSample) -> Vec<(&'static str, Outline)> {
         let t = self.hand.thickness_m;
         let mut outlines = Vec::new();
         for side in Side::BOTH {
@@ -309,8 +336,7 @@ impl RrdRecorder {
                     joint + nrm * t,
                     joint - nrm * t,
                 ];
-                let path = format!("rig/phalanges/{}{}", side.letter(), j + 1);
-                outlines.push((path, c.map(p).to_vec()));
+                outlines.push((PHALANX_ENTITIES[fi][j], c.map(p)));
                 joint += e * l;
             }
         }
@@ -322,7 +348,7 @@ impl RrdRecorder {
         &self,
         rec: &RecordingStream,
         s: &RigSample,
-        outlines: &[(String, Vec<[f32; 2]>)],
+        outlines: &[(&'static str, Outline)],
     ) -> rerun::RecordingStreamResult<()> {
         let mut points = Vec::new();
         let mut arrows = Vec::new();
@@ -340,8 +366,8 @@ impl RrdRecorder {
         ];
         for (path, outline) in outlines {
             rec.log(
-                path.as_str(),
-                &LineStrips2D::new([outline.clone()])
+                *path,
+                &LineStrips2D::new([outline.to_vec()])
                     .with_radii([0.4])
                     .with_colors([outline_color(path)]),
             )?;
@@ -418,7 +444,20 @@ impl RrdRecorder {
             self.log_plots(rec, s)?;
         }
         self.columns.push(s, outlines, static_f);
+        if self.columns.len() >= ROWS_PER_BATCH {
+            let (radius_mm, pull) = self.radius_and_pull();
+            self.columns.send(&self.streams[0], radius_mm, pull)?;
+        }
         Ok(())
+    }
+
+    /// The disc's radius (view mm) and the pull arrow (view mm) of the rig view.
+    fn radius_and_pull(&self) -> (f32, [f32; 2]) {
+        let pull = [
+            (self.angle_rad.cos() * 25.0) as f32,
+            -(self.angle_rad.sin() * 25.0) as f32,
+        ];
+        ((self.radius_m * 1e3) as f32, pull)
     }
 }
 
@@ -435,13 +474,10 @@ impl Recorder for RrdRecorder {
     }
 
     /// `meta/status` says whether the recording is complete, and why.
-    fn finish(self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError> {
-        let pull = [
-            (self.angle_rad.cos() * 25.0) as f32,
-            -(self.angle_rad.sin() * 25.0) as f32,
-        ];
+    fn finish(mut self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError> {
+        let (radius_mm, pull) = self.radius_and_pull();
         self.columns
-            .send(&self.streams[0], (self.radius_m * 1e3) as f32, pull)
+            .send(&self.streams[0], radius_mm, pull)
             .map_err(|e| rr_err(&self.tmp, e))?;
         let replay = replay_range_um(outcome, self.columns.last_u_um());
         for rec in &self.streams {
