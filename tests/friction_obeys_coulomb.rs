@@ -62,18 +62,57 @@ fn above_mu_n_the_object_slips() {
     assert!(h.displacement_m > 1e-3, "slid only {} m", h.displacement_m);
 }
 
-#[test]
-fn on_its_joint_stop_the_phalanx_holds_the_object_for_five_seconds() {
-    // rapier's joint stop under a sustained load holds for ~7 s, then chatters (README, Coulomb
-    // friction: "on a joint stop"); this checks the part that holds.
-    let s = FrictionSetup {
+/// The phalanx resting on its joint's lower stop (rapier's joint limit), the rig's settings.
+fn on_the_stop(mu: f64) -> FrictionSetup {
+    FrictionSetup {
         fixture: Fixture::Stop,
-        ..setup(0.3)
-    };
-    let h = hold(&s, 0.5 * 0.3 * s.normal_force_n, 0.5, 5.0).unwrap();
-    assert!(
-        h.drift_m_per_s().abs() < 1e-6,
-        "drift {} m/s",
-        h.drift_m_per_s()
-    );
+        ..setup(mu)
+    }
+}
+
+#[test]
+fn on_its_joint_stop_the_phalanx_holds_the_object_without_creep() {
+    // The issue's hold: below μN the object sticks, drift under 1 µm/s over 10 s, with the
+    // phalanx resting on its joint's lower stop instead of a clamp. Not μ = 0.1: at 0.99 μN
+    // rapier's limit starts to chatter after 2.8 s and the object slides off (README, "On a
+    // joint stop").
+    for mu in [0.3, 0.5, 1.0] {
+        let s = on_the_stop(mu);
+        for frac in [0.5, 0.9, 0.99] {
+            let h = hold(&s, frac * mu * s.normal_force_n, 0.5, 10.0).unwrap();
+            assert!(
+                h.drift_m_per_s().abs() < 1e-6,
+                "on the stop, μ = {mu}, F_t = {frac} μN: the object creeps at {} m/s",
+                h.drift_m_per_s()
+            );
+        }
+    }
+}
+
+#[test]
+fn on_its_joint_stop_a_sliding_object_loads_the_cell_with_mu_n() {
+    for mu in [0.1, 0.3, 0.5, 1.0] {
+        let s = on_the_stop(mu);
+        let d = drag(&s, PULL_SPEED_M_PER_S, 6e-3, 1e-3).unwrap();
+        let mu_n = mu * s.normal_force_n;
+        for f in [
+            d.load_cell_mean_n,
+            d.load_cell_range_n[0],
+            d.load_cell_range_n[1],
+        ] {
+            assert!(
+                (f - mu_n).abs() < 0.01 * mu_n,
+                "on the stop, μ = {mu}: a reading of {f} N while sliding, μN = {mu_n} N"
+            );
+        }
+        assert!((d.slid_m - 5e-3).abs() < 0.1e-3, "slid {} m", d.slid_m);
+        assert!((d.contact_normal_mean_n - s.normal_force_n).abs() < 1e-3 * s.normal_force_n);
+    }
+}
+
+#[test]
+fn on_its_joint_stop_above_mu_n_the_object_slips() {
+    let s = on_the_stop(0.3);
+    let h = hold(&s, 1.05 * 0.3 * s.normal_force_n, 0.0, 0.5).unwrap();
+    assert!(h.displacement_m > 1e-3, "slid only {} m", h.displacement_m);
 }

@@ -8,14 +8,15 @@
 //!   is measured over a long hold.
 //! - **Slip**: a tangential force above μN moves it.
 //!
-//! The finger is the right one of a hand of one phalanx along the palm line (θ = 0), held by a
+//! The finger is the right one of a hand of one phalanx along the palm line (θ = 0), alone in the
+//! world (the rig's one-finger set-up, without its carriage until a drag attaches one), held by a
 //! [`Fixture`]: clamped, or resting on its joint's lower stop, against which the normal force and
 //! the friction both turn it (the cable's small tension cannot lift it).
 
 use super::build::RigWorld;
 use super::RigError;
 use crate::math::Vec2;
-use crate::model::{ContactModel, Hand, RigSpec};
+use crate::model::{ContactModel, Hand, RigSetup, RigSpec};
 
 /// How the phalanx is held still.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -105,6 +106,9 @@ impl Bench {
         let mut spec = setup.rig.clone();
         spec.contact_model = ContactModel::Coulomb;
         spec.friction_coefficient = setup.friction_coefficient;
+        // One finger only: a left finger beside it would flex under its own cable, fold over
+        // the palm and, at ~7 s, land on this phalanx and kick the object.
+        spec.setup = RigSetup::OneFinger;
         let (b, t, l) = (30e-3, 8.5e-3, setup.phalanx_length_m);
         // 0.1 N of cable: 1 mN·m of closing torque, far below what holds the joint on its stop.
         let hand = Hand::new(b, t, 0.1, vec![l], vec![10e-3]);
