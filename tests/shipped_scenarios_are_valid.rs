@@ -9,17 +9,7 @@ use handrig::statics::StaticModel;
 #[test]
 fn every_shipped_scenario_is_valid_and_graspable() {
     let mut n = 0;
-    for entry in std::fs::read_dir("scenarios").unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert!(
-            text.starts_with('#'),
-            "{}: no comment at the top",
-            path.display()
-        );
+    for path in commented_toml_files("scenarios") {
         let s = Scenario::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
         let model = StaticModel::new(&s.hand, s.object_radius_m);
         assert!(
@@ -48,17 +38,7 @@ fn the_built_in_default_is_the_two_phalanx_hand() {
 fn every_shipped_sweep_is_valid_and_each_design_is_a_valid_scenario() {
     use handrig::sweep::{Sweep, DESIGN_LIMIT};
     let mut names = Vec::new();
-    for entry in std::fs::read_dir("sweeps").unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
-            continue;
-        }
-        let text = std::fs::read_to_string(&path).unwrap();
-        assert!(
-            text.starts_with('#'),
-            "{}: no comment at the top",
-            path.display()
-        );
+    for path in commented_toml_files("sweeps") {
         let sweep = Sweep::from_file(&path, DESIGN_LIMIT).unwrap_or_else(|e| panic!("{e}"));
         let count = u64::try_from(sweep.design_count()).unwrap();
         assert!(count > 1, "{}: one design", path.display());
@@ -112,4 +92,23 @@ fn the_shipped_actuation_sweep_holds_the_paper_hand_and_its_base() {
     );
     let row = sweep.evaluate(27).metrics.unwrap();
     assert_eq!(row, evaluate_scenario(&sweep.base, dirs, false));
+}
+
+/// The TOML files in `dir`, each checked to say what it is in a comment at the top.
+fn commented_toml_files(dir: &str) -> Vec<std::path::PathBuf> {
+    let mut files = Vec::new();
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().and_then(|e| e.to_str()) != Some("toml") {
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with('#'),
+            "{}: no comment at the top",
+            path.display()
+        );
+        files.push(path);
+    }
+    files
 }

@@ -74,31 +74,7 @@ fn each_row_equals_handrig_static_of_its_design_bit_for_bit() {
         assert!(ok, "{err}");
         let file = dir.join(format!("design-{id}.toml"));
         std::fs::write(&file, scenario).unwrap();
-        let (ok, json, err) = handrig_ok(&[
-            "static",
-            file.to_str().unwrap(),
-            "--json",
-            "--directions",
-            "60,90",
-            "--no-weakest",
-        ]);
-        assert!(ok, "{err}");
-        let expect = [
-            json_number(&json, "r_min_mm", 0),
-            json_number(&json, "r_max_mm", 0),
-            json_number(&json, "q_grasp", 0),
-            json_number(&json, "f_h_refined_n", 0),
-            json_number(&json, "f_h_refined_n", 1),
-            json_number(&json, "q_hold_refined", 0),
-        ];
-        let got: Vec<Option<f64>> = row[3..9].iter().map(Cell::f64).collect();
-        for (g, e) in got.iter().zip(expect) {
-            assert_eq!(
-                g.map(f64::to_bits),
-                e.map(f64::to_bits),
-                "design {id}: {got:?} vs {json}"
-            );
-        }
+        assert_row_is_static(&file, "60,90", &row[3..9], id);
     }
     // The springs change F_h: the designs differ.
     assert_ne!(rows[0][7], rows[1][7]);
@@ -345,31 +321,7 @@ fn varying_the_actuation_and_the_corner_gives_the_numbers_of_handrig_static() {
         }
         let file = dir.join(format!("by-hand-{id}.toml"));
         std::fs::write(&file, scenario).unwrap();
-        let (ok, json, err) = handrig_ok(&[
-            "static",
-            file.to_str().unwrap(),
-            "--json",
-            "--directions",
-            "30,90",
-            "--no-weakest",
-        ]);
-        assert!(ok, "design {id}: {err}");
-        let expect = [
-            json_number(&json, "r_min_mm", 0),
-            json_number(&json, "r_max_mm", 0),
-            json_number(&json, "q_grasp", 0),
-            json_number(&json, "f_h_refined_n", 0),
-            json_number(&json, "f_h_refined_n", 1),
-            json_number(&json, "q_hold_refined", 0),
-        ];
-        let got: Vec<Option<f64>> = row[4..10].iter().map(Cell::f64).collect();
-        for (g, e) in got.iter().zip(expect) {
-            assert_eq!(
-                g.map(f64::to_bits),
-                e.map(f64::to_bits),
-                "design {id}: {got:?} vs {json}"
-            );
-        }
+        assert_row_is_static(&file, "30,90", &row[4..10], id);
         q_hold.push(row[9].f64().unwrap());
     }
     // The corner changes Q_grasp (it lowers r_min for the 40 mm object); the actuation changes
@@ -384,4 +336,34 @@ fn varying_the_actuation_and_the_corner_gives_the_numbers_of_handrig_static() {
             .starts_with("3,elastic_cable,true,40.0,"),
         "{csv}"
     );
+}
+
+/// The row's r_min, r_max, Q_grasp, F_h at the two `directions` and Q_hold are `handrig static
+/// --json`'s for the scenario `file`, bit for bit.
+fn assert_row_is_static(file: &std::path::Path, directions: &str, row: &[Cell], id: usize) {
+    let (ok, json, err) = handrig_ok(&[
+        "static",
+        file.to_str().unwrap(),
+        "--json",
+        "--directions",
+        directions,
+        "--no-weakest",
+    ]);
+    assert!(ok, "design {id}: {err}");
+    let expect = [
+        json_number(&json, "r_min_mm", 0),
+        json_number(&json, "r_max_mm", 0),
+        json_number(&json, "q_grasp", 0),
+        json_number(&json, "f_h_refined_n", 0),
+        json_number(&json, "f_h_refined_n", 1),
+        json_number(&json, "q_hold_refined", 0),
+    ];
+    let got: Vec<Option<f64>> = row.iter().map(Cell::f64).collect();
+    for (g, e) in got.iter().zip(expect) {
+        assert_eq!(
+            g.map(f64::to_bits),
+            e.map(f64::to_bits),
+            "design {id}: {got:?} vs {json}"
+        );
+    }
 }
