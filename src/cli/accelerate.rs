@@ -1,11 +1,10 @@
 //! `handrig accelerate`: the EURON holding test, the palm accelerated until the object is lost.
 
-use super::{check_directions, load, stop_on_signals};
+use super::{check_directions, load, stop_on_signals, RecordArgs};
 use anyhow::{bail, Result};
 use clap::Args;
 use handrig::engine::accelerate::{run_accelerate_test, AccelerateError, AccelerateRequest};
 use handrig::progress::SharedProgress;
-use handrig::pulltest::RerunOutput;
 use handrig::{ContactModel, RigError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -22,18 +21,8 @@ pub struct AccelerateArgs {
     /// `[accelerate] jerk_m_per_s3`).
     #[arg(long)]
     jerk: Option<f64>,
-    /// Folder for the recordings.
-    #[arg(long, default_value = "recordings")]
-    out: PathBuf,
-    /// Record nothing.
-    #[arg(long)]
-    no_record: bool,
-    /// Write no Rerun recording (.rrd), only MCAP.
-    #[arg(long)]
-    no_rerun: bool,
-    /// Overwrite existing recordings instead of taking the next free name.
-    #[arg(long)]
-    force: bool,
+    #[command(flatten)]
+    record: RecordArgs,
     /// Override the scenario's contact model.
     #[arg(long, value_enum)]
     contact_model: Option<ContactModel>,
@@ -55,14 +44,10 @@ pub fn run(a: &AccelerateArgs, progress: SharedProgress) -> Result<ExitCode> {
         directions_deg: (!a.directions.is_empty()).then(|| a.directions.clone()),
         contact_model: a.contact_model,
         jerk_m_per_s3: a.jerk,
-        out_dir: (!a.no_record).then(|| a.out.clone()),
-        force: a.force,
+        out_dir: a.record.out_dir(),
+        force: a.record.force,
         stop: Some(stop),
-        rerun: if a.no_rerun {
-            RerunOutput::None
-        } else {
-            RerunOutput::default()
-        },
+        rerun: a.record.rerun(false),
         progress,
     };
     let report = match run_accelerate_test(&scn, &req) {

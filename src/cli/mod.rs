@@ -14,7 +14,7 @@ mod sweep;
 use anyhow::{bail, Result};
 use clap::{Args, FromArgMatches, Parser, Subcommand};
 use handrig::progress::silent;
-use handrig::{Scenario, Tolerances};
+use handrig::{RerunOutput, Scenario, Tolerances};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -120,6 +120,40 @@ fn check_directions(d: &[f64], flag: &str) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// Where and what a rig test records: the flags `pull` and `accelerate` share.
+#[derive(Args, Clone)]
+pub struct RecordArgs {
+    /// Folder for the recordings.
+    #[arg(long, default_value = "recordings")]
+    out: PathBuf,
+    /// Record nothing.
+    #[arg(long)]
+    no_record: bool,
+    /// Write no Rerun recording (.rrd), only MCAP.
+    #[arg(long)]
+    no_rerun: bool,
+    /// Overwrite existing recordings instead of taking the next free name.
+    #[arg(long)]
+    force: bool,
+}
+
+impl RecordArgs {
+    /// The folder to record into, `None` with `--no-record`.
+    fn out_dir(&self) -> Option<PathBuf> {
+        (!self.no_record).then(|| self.out.clone())
+    }
+
+    /// The Rerun output: the `.rrd` file unless `--no-rerun` (or built without the `rerun`
+    /// feature), and the live viewer too with `spawn`.
+    fn rerun(&self, spawn: bool) -> RerunOutput {
+        match (cfg!(feature = "rerun"), spawn, self.no_rerun) {
+            (true, true, _) => RerunOutput::FileAndViewer,
+            (true, false, false) => RerunOutput::File,
+            _ => RerunOutput::None,
+        }
+    }
 }
 
 /// The curve comparison's tolerances, in the paper's units.

@@ -1,6 +1,6 @@
 //! `handrig pull`: the virtual pull test, rig against static model per direction.
 
-use super::{check_directions, load, stop_on_signals, TolArgs};
+use super::{check_directions, load, stop_on_signals, RecordArgs, TolArgs};
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use handrig::figures::write_comparison_plot;
@@ -9,9 +9,7 @@ use handrig::pulltest::{PullReport, Repeats};
 use handrig::record::{NamedComparison, PairOutcome};
 use handrig::report::junit_xml;
 use handrig::Curve;
-use handrig::{
-    run_pull_test, ContactModel, PullError, PullRequest, PullTest, RerunOutput, RigError,
-};
+use handrig::{run_pull_test, ContactModel, PullError, PullRequest, PullTest, RigError};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -22,21 +20,11 @@ pub struct PullArgs {
     /// Pull direction in degrees from the palm (repeatable; default: the scenario's).
     #[arg(long = "direction")]
     directions: Vec<f64>,
-    /// Folder for the recordings.
-    #[arg(long, default_value = "recordings")]
-    out: PathBuf,
-    /// Record nothing.
-    #[arg(long)]
-    no_record: bool,
-    /// Write no Rerun recording (.rrd), only MCAP.
-    #[arg(long)]
-    no_rerun: bool,
+    #[command(flatten)]
+    record: RecordArgs,
     /// Stream the pull live to a Rerun viewer (`rerun` on PATH).
     #[arg(long)]
     spawn: bool,
-    /// Overwrite existing recordings instead of taking the next free name.
-    #[arg(long)]
-    force: bool,
     /// Override the scenario's contact model.
     #[arg(long, value_enum)]
     contact_model: Option<ContactModel>,
@@ -68,19 +56,14 @@ pub struct PullArgs {
 impl From<&PullArgs> for PullRequest {
     /// Everything but the stop flag and the progress display, which the caller provides.
     fn from(a: &PullArgs) -> Self {
-        let rerun = match (cfg!(feature = "rerun"), a.spawn, a.no_rerun) {
-            (true, true, _) => RerunOutput::FileAndViewer,
-            (true, false, false) => RerunOutput::File,
-            _ => RerunOutput::None,
-        };
         PullRequest {
             directions_deg: (!a.directions.is_empty()).then(|| a.directions.clone()),
             contact_model: a.contact_model,
-            out_dir: (!a.no_record).then(|| a.out.clone()),
-            force: a.force,
+            out_dir: a.record.out_dir(),
+            force: a.record.force,
             tolerances: (&a.tol).into(),
             baseline: a.baseline.clone(),
-            rerun,
+            rerun: a.record.rerun(a.spawn),
             ..PullRequest::default()
         }
     }
