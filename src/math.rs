@@ -74,32 +74,105 @@ where
     Some(b)
 }
 
+/// Golden section's bracket of a maximum: a < c < d < b, with f(c) and f(d) known.
+struct GoldenBracket {
+    g: f64,
+    a: f64,
+    b: f64,
+    c: f64,
+    d: f64,
+    fc: f64,
+    fd: f64,
+}
+
+impl GoldenBracket {
+    /// The bracket [a, b] and its two inner points (their values still to be set).
+    fn new(a: f64, b: f64) -> GoldenBracket {
+        let g = 0.5 * (5f64.sqrt() - 1.0);
+        GoldenBracket {
+            g,
+            a,
+            b,
+            c: b - g * (b - a),
+            d: a + g * (b - a),
+            fc: f64::NAN,
+            fd: f64::NAN,
+        }
+    }
+
+    fn open(&self, xtol: f64) -> bool {
+        (self.b - self.a).abs() > xtol
+    }
+
+    /// Shrink the bracket away from the worse inner point: the new inner point to evaluate,
+    /// and whether it is the lower one (c).
+    fn shrink(&mut self) -> (f64, bool) {
+        if self.fc > self.fd {
+            self.b = self.d;
+            self.d = self.c;
+            self.fd = self.fc;
+            self.c = self.b - self.g * (self.b - self.a);
+            (self.c, true)
+        } else {
+            self.a = self.c;
+            self.c = self.d;
+            self.fc = self.fd;
+            self.d = self.a + self.g * (self.b - self.a);
+            (self.d, false)
+        }
+    }
+
+    /// The new inner point's value.
+    fn set(&mut self, is_c: bool, v: f64) {
+        if is_c {
+            self.fc = v;
+        } else {
+            self.fd = v;
+        }
+    }
+
+    /// Whether the new inner point is the better one (the next shrink keeps it).
+    fn new_is_better(&self, is_c: bool) -> bool {
+        if is_c {
+            self.fc > self.fd
+        } else {
+            self.fd >= self.fc
+        }
+    }
+
+    /// The point the shrink after the next needs, if the new point (`is_c`: c) turns out the
+    /// better (`better`) or not: a new c in [a, d], or a new d in [c, b].
+    fn after(&self, is_c: bool, better: bool) -> f64 {
+        if is_c == better {
+            self.d - self.g * (self.d - self.a)
+        } else {
+            self.c + self.g * (self.b - self.c)
+        }
+    }
+
+    fn best(&self) -> (f64, f64) {
+        if self.fc > self.fd {
+            (self.c, self.fc)
+        } else {
+            (self.d, self.fd)
+        }
+    }
+}
+
 /// Golden-section search for a maximum of `f` on [a, b].
-pub fn golden_max<F>(mut f: F, mut a: f64, mut b: f64, xtol: f64) -> Option<(f64, f64)>
+pub fn golden_max<F>(mut f: F, a: f64, b: f64, xtol: f64) -> Option<(f64, f64)>
 where
     F: FnMut(f64) -> Option<f64>,
 {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let mut fc = f(c)?;
-    let mut fd = f(d)?;
-    while (b - a).abs() > xtol {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            fc = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            fd = f(d)?;
-        }
+    let mut br = GoldenBracket::new(a, b);
+    br.fc = f(br.c)?;
+    br.fd = f(br.d)?;
+    while br.open(xtol) {
+        let (x, is_c) = br.shrink();
+        let v = f(x)?;
+        br.set(is_c, v);
     }
-    Some(if fc > fd { (c, fc) } else { (d, fd) })
+    Some(br.best())
 }
 
 /// [`golden_max`] on two threads, with the same result bit for bit: it compares the same points
@@ -112,60 +185,28 @@ pub fn golden_max_par<F>(f: F, a: f64, b: f64, xtol: f64) -> Option<(f64, f64)>
 where
     F: Fn(f64) -> Option<f64> + Sync,
 {
-    let g = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (a, b);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (fc0, fd0) = rayon::join(|| f(c), || f(d));
-    let (mut fc, mut fd) = (fc0?, fd0?);
+    let mut br = GoldenBracket::new(a, b);
+    let (fc, fd) = rayon::join(|| f(br.c), || f(br.d));
+    (br.fc, br.fd) = (fc?, fd?);
     // The guessed point and its value, from the last evaluation round.
     let mut guess: Option<(f64, Option<f64>)> = None;
-    // Whether the last new point was the better of the two inside.
+    // Whether the last new point was the better inner one.
     let mut better = false;
-    // f at `x` (the guess's value when it was `x`), with `next`, the guess at the point needed
-    // after it, evaluated alongside.
-    let eval = |x: f64, next: f64, guess: &mut Option<(f64, Option<f64>)>| {
-        if let Some((gx, gf)) = guess.take() {
-            if gx.to_bits() == x.to_bits() {
-                return gf;
+    while br.open(xtol) {
+        let (x, is_c) = br.shrink();
+        let next = br.after(is_c, better);
+        let v = match guess.take() {
+            Some((gx, gv)) if gx.to_bits() == x.to_bits() => gv,
+            _ => {
+                let (v, gv) = rayon::join(|| f(x), || f(next));
+                guess = Some((next, gv));
+                v
             }
-        }
-        let (fx, fg) = rayon::join(|| f(x), || f(next));
-        *guess = Some((next, fg));
-        fx
-    };
-    while (b - a).abs() > xtol {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - g * (b - a);
-            // Better, the next step shrinks to [a, d] and needs a new c; worse, to [c, b] and
-            // needs a new d.
-            let next = if better {
-                d - g * (d - a)
-            } else {
-                c + g * (b - c)
-            };
-            fc = eval(c, next, &mut guess)?;
-            better = fc > fd;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + g * (b - a);
-            // Better, the next step shrinks to [c, b] and needs a new d; worse, to [a, d] and
-            // needs a new c.
-            let next = if better {
-                c + g * (b - c)
-            } else {
-                d - g * (d - a)
-            };
-            fd = eval(d, next, &mut guess)?;
-            better = fd >= fc;
-        }
+        }?;
+        br.set(is_c, v);
+        better = br.new_is_better(is_c);
     }
-    Some(if fc > fd { (c, fc) } else { (d, fd) })
+    Some(br.best())
 }
 
 /// Linear interpolation at `x` of points sorted by x, each read as (x, y) by `xy`; `None`
