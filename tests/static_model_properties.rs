@@ -226,3 +226,38 @@ fn scaling_every_length_changes_only_positions() {
         }
     }
 }
+
+/// On the symmetry line the model takes the left finger to be the right one: for every hand and
+/// every object height from the palm to the fingers' reach (cold, then along the axis as the
+/// grasp search goes), that is what the left finger's own solve in its mirrored frame gives, bit
+/// for bit.
+#[test]
+fn on_the_symmetry_line_the_left_finger_is_the_right_one() {
+    use handrig::model::Side;
+    for (name, hand, r) in cases() {
+        let model = StaticModel::new(&hand, r);
+        let (palm, top) = (model.palm_height_m(), model.reach_height_m());
+        let mut hint: Option<HandState> = None;
+        let mut checked = 0;
+        for i in 0..=60 {
+            let c = Vec2::new(0.0, palm + (top - palm) * i as f64 / 60.0);
+            let Ok(state) = model.solve(c, hint.as_ref(), Policy::MostClosed) else {
+                hint = None;
+                continue;
+            };
+            let own = model
+                .finger_on(Side::Left)
+                .solve(
+                    mirror(c),
+                    hint.as_ref().map(|h| &h.left),
+                    Policy::MostClosed,
+                )
+                .unwrap();
+            assert!(state.left.is_the_same(&own), "{name}: Y = {} m", c.y);
+            assert!(state.is_mirror_symmetric());
+            checked += 1;
+            hint = Some(state);
+        }
+        assert!(checked > 10, "{name}: {checked} heights solved");
+    }
+}

@@ -129,6 +129,9 @@ pub struct StaticModel {
     /// `[left, right]`: the same finger, each with its own cable law during a pull (an elastic
     /// or locked cable holds that finger's settled take-up).
     fingers: [FingerSolver; 2],
+    /// The two solvers are the same (always before a pull; during one, when the settled grasp
+    /// was its own mirror image): on the symmetry line the left finger is then the right one.
+    alike: bool,
 }
 
 impl StaticModel {
@@ -140,6 +143,7 @@ impl StaticModel {
             hand: hand.clone(),
             radius_m,
             fingers: [finger.clone(), finger],
+            alike: true,
         }
     }
 
@@ -152,6 +156,7 @@ impl StaticModel {
                 self.fingers[0].for_pull(act, &settled.left),
                 self.fingers[1].for_pull(act, &settled.right),
             ],
+            alike: self.alike && settled.is_mirror_symmetric(),
             ..self.clone()
         }
     }
@@ -210,12 +215,21 @@ impl StaticModel {
                 side: Side::Right,
                 reason,
             })?;
-        let left = self.fingers[0]
-            .solve(mirror(position), hint.map(|h| &h.left), policy)
-            .map_err(|reason| NoEquilibrium::Finger {
-                side: Side::Left,
-                reason,
-            })?;
+        // On the symmetry line, with alike fingers and a hint that is its own mirror image, the
+        // left finger solves the very same problem as the right (its frame's x = −0.0 instead of
+        // 0.0 enters only as C − J, J off the line): the right's solution, bit for bit
+        // (`tests/static_model_properties.rs` checks it against the left finger's own solve).
+        let left =
+            if self.alike && position.x == 0.0 && hint.is_none_or(|h| h.is_mirror_symmetric()) {
+                right
+            } else {
+                self.fingers[0]
+                    .solve(mirror(position), hint.map(|h| &h.left), policy)
+                    .map_err(|reason| NoEquilibrium::Finger {
+                        side: Side::Left,
+                        reason,
+                    })?
+            };
         // Eq. 11: F_c = Σ_i A Σ_j F_ij n_ij.
         let force = right.force_on_object() + mirror(left.force_on_object());
         Ok(HandState {
