@@ -5,7 +5,7 @@
 //! load-cell stiffness is a located error; repeats are deterministic for a seed and differ
 //! across seeds; the two-finger path is the other tests' (unchanged golden numbers).
 
-use handrig::model::{RigSetup, Side};
+use handrig::model::{ContactModel, RigSetup, Side};
 use handrig::pulltest::{PullRequest, PullTest};
 use handrig::rig::RigWorld;
 use handrig::statics::{find_grasp, hold_curve, HoldOptions};
@@ -67,6 +67,48 @@ fn the_one_finger_curve_passes_the_gate_against_half_the_static_force() {
     assert!(r.rig.samples.iter().all(|q| q.v_m.abs() < 1e-6));
     assert!(r.rig.samples.iter().all(|q| q.angles_rad[0].is_empty()));
     assert!(r.equilibrium_deviation_m < 0.1e-3);
+}
+
+#[test]
+fn the_frictionless_disc_settles_on_the_carriage_and_reads_half_the_static_force() {
+    // Held by the carriage's joint, the frictionless disc stands still in the grasp while
+    // rapier reports a residual velocity above the settle bound; the settle criterion measures
+    // its motion from its position, so the grasp settles and the pull reads the finger's share.
+    let s = scenario();
+    let req = PullRequest {
+        contact_model: Some(ContactModel::Frictionless),
+        ..no_recordings()
+    };
+    let test = PullTest::new(&s, &req).unwrap();
+    let r = test.direction(90.0).unwrap();
+    let model = StaticModel::new(&s.hand, s.object_radius_m);
+    let grasp = find_grasp(&model).unwrap();
+    let opts = HoldOptions {
+        sample_step_m: 2.5e-4,
+        max_travel_m: s.pull.max_travel_m,
+        ..HoldOptions::default()
+    };
+    let full = hold_curve(&model, &grasp, std::f64::consts::FRAC_PI_2, &opts);
+    assert!((r.static_curve.f_h_refined_n - 0.5 * full.f_h_refined_n).abs() < 1e-12);
+    // The same gate and F_h bound as the rolling discs'.
+    assert!(r.comparison.pass, "{}", r.comparison.to_table());
+    let dev = r.rig.f_h_n / r.static_curve.f_h_refined_n - 1.0;
+    assert!(
+        dev.abs() < 0.005,
+        "F_h {} vs {}",
+        r.rig.f_h_n,
+        r.static_curve.f_h_refined_n
+    );
+    assert!(r.rig.samples.iter().all(|q| q.v_m.abs() < 1e-6));
+    assert!(r.rig.samples.iter().all(|q| q.angles_rad[0].is_empty()));
+    assert!(r.equilibrium_deviation_m < 0.1e-3);
+    // Settled no later than the rolling discs' (the grasp stage's minimum time plus the hold),
+    // not at the grasp stage's time limit.
+    assert!(
+        r.rig.grasp_time_s < s.rig.grasp_min_time_s + s.rig.carriage_hold_s + 0.05,
+        "grasp time {} s",
+        r.rig.grasp_time_s
+    );
 }
 
 #[test]

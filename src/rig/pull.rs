@@ -417,13 +417,14 @@ impl<'a> Run<'a> {
                 .max(spec.grasp_min_phalanx_damping_per_s),
         );
         let mut calm = 0.0;
+        let mut before = self.rig.object_position();
         loop {
             self.step();
             let (contacts, _) = self.rig.contacts();
             self.watch
                 .check(&self.rig, self.t, 0.0, max_penetration(&contacts))?;
             self.interrupted(self.t, 0.0)?;
-            let speed = self.rig.object_speed();
+            let speed = self.settle_speed(&mut before);
             calm = if speed < spec.settle_speed_m_per_s {
                 calm + self.dt
             } else {
@@ -446,6 +447,25 @@ impl<'a> Run<'a> {
                 });
             }
         }
+    }
+
+    /// How fast the object moves now (m/s), for the settle criterion. Free in the two-finger
+    /// grasp, its velocity. On the one-finger carriage, its displacement over the last step
+    /// (`before` is where it was, and becomes where it is): there rapier's velocity is not the
+    /// object's motion. The object closes the chain finger – object – carriage joint, and the
+    /// velocity rapier reports is that of its last, bias-free solver pass, which the chain leaves
+    /// unconverged: with the frictionless disc a steady 1.1e-5 m/s while the object stands still
+    /// to 1e-9 m for seconds (the residual halves with 8 PGS iterations, is not gone with 16).
+    /// The f32 position resolves 7.5e-9 m at the grasp (74 mm), 2.1e-6 m/s over a 3.5 ms step,
+    /// five times below the default bound; an oscillating or creeping object still moves more.
+    fn settle_speed(&self, before: &mut Vec2) -> f64 {
+        if !self.spec.one_finger() {
+            return self.rig.object_speed();
+        }
+        let now = self.rig.object_position();
+        let speed = (now - *before).norm() / self.dt;
+        *before = now;
+        speed
     }
 
     /// The attach stage: an elastic or locked actuator holds where the settled grasp put it; no
