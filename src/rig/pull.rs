@@ -455,7 +455,8 @@ impl<'a> Run<'a> {
     /// object's motion. The object closes the chain finger – object – carriage joint, and the
     /// velocity rapier reports is that of its last, bias-free solver pass, which the chain leaves
     /// unconverged: with the frictionless disc a steady 1.1e-5 m/s while the object stands still
-    /// to 1e-9 m for seconds (the residual halves with 8 PGS iterations, is not gone with 16).
+    /// to 1e-9 m for seconds (the residual halves with 8 PGS iterations, is not gone with 16,
+    /// and scales with the load cell's stiffness: the spring's motor constraint).
     /// The f32 position resolves 7.5e-9 m at the grasp (74 mm), 2.1e-6 m/s over a 3.5 ms step,
     /// five times below the default bound; an oscillating or creeping object still moves more.
     fn settle_speed(&self, before: &mut Vec2) -> f64 {
