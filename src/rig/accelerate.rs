@@ -2,7 +2,7 @@
 //! holds the object and is accelerated away from it, along −W, with an acceleration that ramps
 //! up from zero at a set jerk until the object is lost. The stages: **grasp** (the pull's own
 //! `Run::start` and `Run::grasp` of [`super::pull`], with a kinematic palm that does not move
-//! yet), **hold** (the object free, undamped, for [`RigSpec::carriage_hold_s`], as before a
+//! yet), **hold** (the object free, undamped but for the rolling discs' spin, for [`RigSpec::carriage_hold_s`], as before a
 //! pull), **ramp** (the palm follows x(t) = J t³ / 6 along −e_u, so a(t) = J t, until the loss).
 //!
 //! The palm is a position-based kinematic body driven to the integrated ramp every step; the
@@ -31,6 +31,15 @@ use std::time::Instant;
 /// The shift of the floating origin happens when the palm is this far from it (m): f32 keeps
 /// 0.06 µm there.
 const RECENTRE_M: f64 = 0.5;
+
+/// The rolling discs' spin damping in the hold and the ramp (1/s). Undamped, the discs' spin
+/// is a degree of freedom that their friction couples to the fingers: the held object rattles
+/// (its pull-back force swings by more than m a) and is shaken over the hold curve's peak early,
+/// the more the slower the ramp (m a_loss / F_h 0.96 at 60° and J = 0.03 m/s³). The palm does
+/// not turn, so this damps the discs' spin relative to the hand, which is zero when held: the
+/// static hold is unchanged, and at 10 1/s the slow-ramp loss is d'Alembert's within 1 % (README,
+/// "The EURON holding test"). The pull leaves the discs undamped.
+pub const DISC_SPIN_DAMPING_PER_S: f64 = 10.0;
 
 /// What the acceleration test needs besides the grasp's setup.
 #[derive(Clone)]
@@ -146,12 +155,14 @@ pub fn run_accelerate(
     Ok(ramp.finish(&run, end, wall.elapsed().as_secs_f64()))
 }
 
-/// The hold stage: the grasp's damping off, the actuators held, steady for `carriage_hold_s`.
+/// The hold stage: the grasp's damping off, the rolling discs' spin damped
+/// ([`DISC_SPIN_DAMPING_PER_S`]), the actuators held, steady for `carriage_hold_s`.
 fn hold(run: &mut Run) -> Attached {
     let spec = run.spec;
     run.rig.hold_actuators();
     run.rig.set_object_damping(0.0);
     run.rig.set_phalanx_damping(spec.phalanx_damping_per_s);
+    run.rig.set_disc_damping(DISC_SPIN_DAMPING_PER_S);
     let hold_steps = (spec.carriage_hold_s / run.dt).ceil() as u64;
     for _ in 0..hold_steps {
         run.step();

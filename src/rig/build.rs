@@ -736,6 +736,10 @@ impl RigWorld {
     /// Scale the object's mass to `mass_kg` (every part in proportion: the axle's added mass, the
     /// discs' or the disc's density). Takes effect at the next step.
     pub fn set_object_mass_kg(&mut self, mass_kg: f64) {
+        // Before the first step rapier has not yet counted a body's added mass (the rolling
+        // discs' axle would read 0 kg here, be scaled to nothing, and a massless dynamic body is
+        // immovable): count it first.
+        self.recompute_masses();
         let now = self.object_mass_kg();
         if !(now > 0.0 && mass_kg > 0.0) {
             return;
