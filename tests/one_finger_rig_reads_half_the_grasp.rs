@@ -6,7 +6,7 @@
 //! across seeds; the two-finger path is the other tests' (unchanged golden numbers).
 
 use handrig::model::{ContactModel, RigSetup, Side};
-use handrig::pulltest::{PullRequest, PullTest};
+use handrig::pulltest::{PullRequest, PullResult, PullTest};
 use handrig::rig::RigWorld;
 use handrig::statics::{find_grasp, hold_curve, HoldOptions};
 use handrig::{PullError, RigSpec, Scenario, StaticModel, Vec2};
@@ -25,14 +25,11 @@ fn no_recordings() -> PullRequest {
     }
 }
 
-#[test]
-fn the_one_finger_curve_passes_the_gate_against_half_the_static_force() {
-    let s = scenario();
-    assert_eq!(s.rig.setup, RigSetup::OneFinger);
-    let req = no_recordings();
-    let test = PullTest::new(&s, &req).unwrap();
+/// The one-finger pull at 90°, its static reference checked to be half the two-finger static
+/// curve's F_h.
+fn pull_at_90_against_half_the_static_curve(s: &Scenario, req: &PullRequest) -> PullResult {
+    let test = PullTest::new(s, req).unwrap();
     let r = test.direction(90.0).unwrap();
-    // The reference is half the two-finger static curve...
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let grasp = find_grasp(&model).unwrap();
     let opts = HoldOptions {
@@ -42,7 +39,33 @@ fn the_one_finger_curve_passes_the_gate_against_half_the_static_force() {
     };
     let full = hold_curve(&model, &grasp, std::f64::consts::FRAC_PI_2, &opts);
     assert!((r.static_curve.f_h_refined_n - 0.5 * full.f_h_refined_n).abs() < 1e-12);
-    // ... which is the right finger's own resultant along the pull, point by point.
+    r
+}
+
+/// The rig passes the whole gate against the static share with the default tolerances, F_h
+/// within 0.5 %, held on the symmetry line: no sideways motion at all, and no left finger.
+fn assert_passes_on_the_symmetry_line(r: &PullResult) {
+    assert!(r.comparison.pass, "{}", r.comparison.to_table());
+    let dev = r.rig.f_h_n / r.static_curve.f_h_refined_n - 1.0;
+    assert!(
+        dev.abs() < 0.005,
+        "F_h {} vs {}",
+        r.rig.f_h_n,
+        r.static_curve.f_h_refined_n
+    );
+    assert!(r.rig.samples.iter().all(|q| q.v_m.abs() < 1e-6));
+    assert!(r.rig.samples.iter().all(|q| q.angles_rad[0].is_empty()));
+    assert!(r.equilibrium_deviation_m < 0.1e-3);
+}
+
+#[test]
+fn the_one_finger_curve_passes_the_gate_against_half_the_static_force() {
+    let s = scenario();
+    assert_eq!(s.rig.setup, RigSetup::OneFinger);
+    let req = no_recordings();
+    let r = pull_at_90_against_half_the_static_curve(&s, &req);
+    // The reference, half the two-finger static curve, is the right finger's own resultant along
+    // the pull, point by point.
     for p in &r.static_curve.points {
         let own = p.state.right.force_on_object().y;
         assert!(
@@ -54,19 +77,7 @@ fn the_one_finger_curve_passes_the_gate_against_half_the_static_force() {
         );
         assert_eq!(p.contacts().finger(Side::Left).count(), 0);
     }
-    // The rig passes the whole gate against it, with the default tolerances.
-    assert!(r.comparison.pass, "{}", r.comparison.to_table());
-    let dev = r.rig.f_h_n / r.static_curve.f_h_refined_n - 1.0;
-    assert!(
-        dev.abs() < 0.005,
-        "F_h {} vs {}",
-        r.rig.f_h_n,
-        r.static_curve.f_h_refined_n
-    );
-    // Held on the symmetry line: no sideways motion at all, and no left finger.
-    assert!(r.rig.samples.iter().all(|q| q.v_m.abs() < 1e-6));
-    assert!(r.rig.samples.iter().all(|q| q.angles_rad[0].is_empty()));
-    assert!(r.equilibrium_deviation_m < 0.1e-3);
+    assert_passes_on_the_symmetry_line(&r);
 }
 
 #[test]
@@ -79,29 +90,9 @@ fn the_frictionless_disc_settles_on_the_carriage_and_reads_half_the_static_force
         contact_model: Some(ContactModel::Frictionless),
         ..no_recordings()
     };
-    let test = PullTest::new(&s, &req).unwrap();
-    let r = test.direction(90.0).unwrap();
-    let model = StaticModel::new(&s.hand, s.object_radius_m);
-    let grasp = find_grasp(&model).unwrap();
-    let opts = HoldOptions {
-        sample_step_m: 2.5e-4,
-        max_travel_m: s.pull.max_travel_m,
-        ..HoldOptions::default()
-    };
-    let full = hold_curve(&model, &grasp, std::f64::consts::FRAC_PI_2, &opts);
-    assert!((r.static_curve.f_h_refined_n - 0.5 * full.f_h_refined_n).abs() < 1e-12);
+    let r = pull_at_90_against_half_the_static_curve(&s, &req);
     // The same gate and F_h bound as the rolling discs'.
-    assert!(r.comparison.pass, "{}", r.comparison.to_table());
-    let dev = r.rig.f_h_n / r.static_curve.f_h_refined_n - 1.0;
-    assert!(
-        dev.abs() < 0.005,
-        "F_h {} vs {}",
-        r.rig.f_h_n,
-        r.static_curve.f_h_refined_n
-    );
-    assert!(r.rig.samples.iter().all(|q| q.v_m.abs() < 1e-6));
-    assert!(r.rig.samples.iter().all(|q| q.angles_rad[0].is_empty()));
-    assert!(r.equilibrium_deviation_m < 0.1e-3);
+    assert_passes_on_the_symmetry_line(&r);
     // Settled no later than the rolling discs' (the grasp stage's minimum time plus the hold),
     // not at the grasp stage's time limit.
     assert!(
