@@ -2,8 +2,8 @@
 //! holds the object and is accelerated away from it, along −W, with an acceleration that ramps
 //! up from zero at a set jerk until the object is lost. The stages: **grasp** (the pull's own
 //! `Run::start` and `Run::grasp` of [`super::pull`], with a kinematic palm that does not move
-//! yet), **hold** (the object free, undamped but for the rolling discs' spin, for [`RigSpec::carriage_hold_s`], as before a
-//! pull), **ramp** (the palm follows x(t) = J t³ / 6 along −e_u, so a(t) = J t, until the loss).
+//! yet), **hold** (the object free, undamped but for the rolling discs' spin, for
+//! [`RigSpec::carriage_hold_s`], as before a pull), **ramp** (the palm follows x(t) = J t³ / 6 along −e_u, so a(t) = J t, until the loss).
 //!
 //! The palm is a position-based kinematic body driven to the integrated ramp every step; the
 //! fingers are jointed to it and driven by their cables as in the pull ([`super::Drive`]), so

@@ -124,7 +124,6 @@ impl FingerConfig {
         };
         self.n == other.n
             && self.mode() == other.mode()
-            && self.tip == other.tip
             && bits(&self.theta, &other.theta)
             && bits(&self.phi, &other.phi)
             && bits(&self.p, &other.p)

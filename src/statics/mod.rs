@@ -156,9 +156,16 @@ impl StaticModel {
                 self.fingers[0].for_pull(act, &settled.left),
                 self.fingers[1].for_pull(act, &settled.right),
             ],
-            alike: self.alike && settled.is_mirror_symmetric(),
+            alike: self.mirrors(settled),
             ..self.clone()
         }
+    }
+
+    /// Whether every path from `state` has a mirror path: the fingers alike and the state its
+    /// own mirror image. Then the left finger on the symmetry line is the right one, and a pull
+    /// along π − W is the mirror image of the pull along W.
+    pub fn mirrors(&self, state: &HandState) -> bool {
+        self.alike && state.is_mirror_symmetric()
     }
 
     /// The hand.
@@ -219,17 +226,16 @@ impl StaticModel {
         // left finger solves the very same problem as the right (its frame's x = −0.0 instead of
         // 0.0 enters only as C − J, J off the line): the right's solution, bit for bit
         // (`tests/static_model_properties.rs` checks it against the left finger's own solve).
-        let left =
-            if self.alike && position.x == 0.0 && hint.is_none_or(|h| h.is_mirror_symmetric()) {
-                right
-            } else {
-                self.fingers[0]
-                    .solve(mirror(position), hint.map(|h| &h.left), policy)
-                    .map_err(|reason| NoEquilibrium::Finger {
-                        side: Side::Left,
-                        reason,
-                    })?
-            };
+        let left = if position.x == 0.0 && hint.map_or(self.alike, |h| self.mirrors(h)) {
+            right
+        } else {
+            self.fingers[0]
+                .solve(mirror(position), hint.map(|h| &h.left), policy)
+                .map_err(|reason| NoEquilibrium::Finger {
+                    side: Side::Left,
+                    reason,
+                })?
+        };
         // Eq. 11: F_c = Σ_i A Σ_j F_ij n_ij.
         let force = right.force_on_object() + mirror(left.force_on_object());
         Ok(HandState {

@@ -1,6 +1,6 @@
 //! The file's samples, kept as columns and sent in batches of [`ROWS_PER_BATCH`]
-//! (`send_columns`): one chunk per entity and batch instead of one row per entity and sample, so that writing the `.rrd` costs little
-//! beside the pull. The styling that does not change (colours, radii, labels) is logged static.
+//! (`send_columns`): one chunk per entity and batch instead of one row per entity and sample, so
+//! that writing the `.rrd` costs little beside the pull. The styling that does not change (colours, radii, labels) is logged static.
 
 use super::{outline_color, p, Outline, ARROW_MM_PER_N};
 use crate::rig::RigSample;

@@ -141,7 +141,7 @@ pub fn weakest_direction(
     progress: &dyn Progress,
 ) -> Option<WeakestDirection> {
     let f_h = |w: f64| hold_curve(model, grasp, w, opts).f_h_refined_n;
-    let grid = grid_f_h(&f_h, grasp, grid_rad, progress);
+    let grid = grid_f_h(&f_h, model.mirrors(&grasp.state), grid_rad, progress);
     let (i_min, &(w_min, f_min)) = grid
         .iter()
         .enumerate()
@@ -189,20 +189,20 @@ pub fn weakest_direction(
 }
 
 /// Refined F_h at each grid direction, the independent curves followed in parallel (order and
-/// values deterministic). When the grasp is its own mirror image (the object on the symmetry
-/// line, the two fingers alike), the pull along π − W is the mirror image of the pull along W and
-/// F_h(π − W) = F_h(W): a direction past 90° whose mirror is on the grid takes its value, and
-/// only W ≤ 90° is followed. (`tests/the_weakest_direction_is_a_limit.rs` checks the mirrored
-/// values against the curves themselves.)
+/// values deterministic). When the grasp `mirrors` ([`StaticModel::mirrors`]: the object on the
+/// symmetry line, the two fingers alike), the pull along π − W is the mirror image of the pull
+/// along W and F_h(π − W) = F_h(W): a direction past 90° whose mirror is on the grid takes its
+/// value, and only W ≤ 90° is followed. (`tests/the_weakest_direction_is_a_limit.rs` checks the
+/// mirrored values against the curves themselves.)
 fn grid_f_h(
     f_h: &(dyn Fn(f64) -> f64 + Sync),
-    grasp: &Grasp,
+    mirrors: bool,
     grid_rad: &[f64],
     progress: &dyn Progress,
 ) -> Vec<(f64, f64)> {
     let pi = std::f64::consts::PI;
     let mirror_of = |w: f64| -> Option<usize> {
-        if !grasp.state.is_mirror_symmetric() || w <= 0.5 * pi {
+        if !mirrors || w <= 0.5 * pi {
             return None;
         }
         grid_rad
@@ -237,10 +237,10 @@ fn grid_f_h(
 }
 
 /// The smallest F_h in `(lo, hi)` below the grid's minimum `(w_min, f_min)`, to `tol_rad`, by
-/// golden section (two directions at a time, [`golden_max_par`]). F_h(W) is taken to be unimodal in the bracket, as golden section assumes; where
-/// the grid point is the bracket's end, one direction `tol_rad` inside then tells whether F_h
-/// falls away from it at all: if not, the grid point is the minimum, without a search that could
-/// only converge onto it.
+/// golden section (two directions at a time, [`golden_max_par`]). F_h(W) is taken to be unimodal
+/// in the bracket, as golden section assumes; where the grid point is the bracket's end, one
+/// direction `tol_rad` inside then tells whether F_h falls away from it at all: if not, the grid
+/// point is the minimum, without a search that could only converge onto it.
 fn refine_minimum(
     f_h: &(dyn Fn(f64) -> f64 + Sync),
     (lo, hi): (f64, f64),
