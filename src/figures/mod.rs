@@ -60,6 +60,15 @@ fn register_font() {
     });
 }
 
+/// Ready to draw figures into the folder `out`: the font registered, the folder made.
+fn figure_folder(out: &Path) -> Result<(), FigureError> {
+    register_font();
+    std::fs::create_dir_all(out).map_err(|source| FigureError::Io {
+        path: out.to_path_buf(),
+        source,
+    })
+}
+
 const SERIES: [RGBColor; 6] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
@@ -512,11 +521,7 @@ fn render(out: &Path, stem: &str, d: &FigureData, k: &Kind) -> Result<Vec<PathBu
 
 /// Write every figure of `d` into `out` as PNG and SVG; returns the files written.
 pub fn write_figures(d: &FigureData, out: &Path) -> Result<Vec<PathBuf>, FigureError> {
-    register_font();
-    std::fs::create_dir_all(out).map_err(|source| FigureError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
+    figure_folder(out)?;
     let s = &d.scenario;
     let mut files = Vec::new();
     files.extend(render(out, &format!("{s}-fig5"), d, &Kind::Fig5)?);
@@ -546,11 +551,7 @@ pub fn write_line_figure(
     (xlabel, ylabel): (&str, &str),
     lines: &[Series],
 ) -> Result<Vec<PathBuf>, FigureError> {
-    register_font();
-    std::fs::create_dir_all(out).map_err(|source| FigureError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
+    figure_folder(out)?;
     png_and_svg(
         out,
         stem,

@@ -2,7 +2,7 @@
 //! front highlighted) and metric maps over two chosen columns (colour = Q_grasp or Q_hold), with
 //! the paper's hand (the sweep's base scenario) marked on each.
 
-use super::{axes, e2s, png_and_svg, register_font, DrawResult, Figure, FigureError, WIDTH};
+use super::{axes, e2s, figure_folder, png_and_svg, DrawResult, Figure, FigureError, WIDTH};
 use crate::sweep::{Front, SweepTable};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -339,11 +339,7 @@ pub fn write_pareto_figures(
     title: &str,
     out: &Path,
 ) -> Result<Vec<PathBuf>, FigureError> {
-    register_font();
-    std::fs::create_dir_all(out).map_err(|source| FigureError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
+    figure_folder(out)?;
     let s = Sources {
         table,
         front,
