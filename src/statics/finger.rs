@@ -247,6 +247,63 @@ pub struct FingerSolver {
     idealised: bool,
     total_length: f64,
     force_scale: f64,
+    /// The distal phalanx's tip corner K from its joint: |K − J| = √(l² + t²) and the angle
+    /// atan(t / l) of K off the phalanx's direction.
+    tip_corner: (f64, f64),
+}
+
+/// A configuration as an evaluation leaves it, with the phalanx directions e_j its pose
+/// computed (what completes a residual-only pose, [`Pose`]).
+#[derive(Clone, Copy)]
+struct Evaluated {
+    cfg: FingerConfig,
+    dirs: [Vec2; MAX_PHALANGES],
+}
+
+impl Evaluated {
+    fn empty(n: usize, set: ContactSet) -> Self {
+        Evaluated {
+            cfg: FingerConfig::empty(n, set),
+            dirs: [Vec2::zeros(); MAX_PHALANGES],
+        }
+    }
+
+    /// `base`'s pose of the phalanges before `start` and the joint of `start`, for a pose
+    /// computed from `start` on.
+    fn keep_pose_before(&mut self, base: &Evaluated, start: usize) {
+        let (to, from) = (&mut self.cfg, &base.cfg);
+        to.joints[start] = from.joints[start];
+        // A loop over the few entries, not a memcpy call per array.
+        for k in 0..start {
+            to.joints[k] = from.joints[k];
+            to.theta[k] = from.theta[k];
+            to.phi[k] = from.phi[k];
+            to.p[k] = from.p[k];
+            to.gap[k] = from.gap[k];
+            self.dirs[k] = base.dirs[k];
+        }
+    }
+}
+
+/// How much of a configuration an evaluation computes.
+#[derive(Clone, Copy)]
+struct Pose {
+    /// From this phalanx on, the angles θ, φ of touching phalanges are left out (each an
+    /// atan2): no residual reads them ([`FingerSolver::lazy_from`]). Newton needs only the
+    /// residuals of its trial points; the configuration it returns is completed
+    /// ([`FingerSolver::complete_angles`]).
+    lazy_from: usize,
+    /// The pose is computed from this phalanx on; the ones before it are already in the
+    /// configuration (a Jacobian column moves only the joints from its unknown's on).
+    start: usize,
+}
+
+impl Pose {
+    /// Every angle of every phalanx.
+    const FULL: Pose = Pose {
+        lazy_from: MAX_PHALANGES,
+        start: 0,
+    };
 }
 
 /// A finger mode to solve: the touching phalanges and the joints on stops.
@@ -318,6 +375,10 @@ impl FingerSolver {
             idealised: !hand.has_springs(),
             total_length: hand.finger_length_m(),
             force_scale: hand.force_scale_n(),
+            tip_corner: (
+                lengths[n - 1].hypot(hand.thickness_m),
+                hand.thickness_m.atan2(lengths[n - 1]),
+            ),
         }
     }
 
@@ -416,31 +477,74 @@ impl FingerSolver {
         x: &[f64; MAX_PHALANGES],
         res: &mut [f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
-        let mut cfg = FingerConfig::empty(self.n, mode.set);
-        self.eval_into(c, mode, x, res, &mut cfg).then_some(cfg)
+        let mut out = Evaluated::empty(self.n, mode.set);
+        self.eval_into(c, mode, x, res, &mut out, Pose::FULL)
+            .then_some(out.cfg)
+    }
+
+    /// Where a residual-only evaluation of `mode` may leave angles out ([`Pose::lazy_from`]):
+    /// past the last phalanx whose pose reads the angle φ of the one before it (a free phalanx,
+    /// one on a stop), when nothing else reads a touching phalanx's angle: no springs, and a
+    /// constant tension (an elastic cable's tension reads every angle). `n` otherwise.
+    fn lazy_from(&self, mode: Mode) -> usize {
+        if !(self.idealised && self.cable == CableLaw::Constant) {
+            return self.n;
+        }
+        (0..self.n)
+            .filter(|&k| {
+                let stopped = stop_angle(&mode.stops, k, &self.joints[k]).is_some();
+                let tip = mode.tip && k + 1 == self.n;
+                stopped || !(tip || mode.set.contains(k))
+            })
+            .map(|k| k + 1)
+            .max()
+            .unwrap_or(0)
+    }
+
+    /// The angles θ, φ that a residual-only pose ([`Pose::lazy_from`]) left out, from the
+    /// phalanx directions it kept: the very operations of [`Self::pose_into`], so the completed
+    /// configuration is the full evaluation's bit for bit.
+    fn complete_angles(&self, out: &mut Evaluated, from: usize) {
+        let cfg = &mut out.cfg;
+        for k in from..self.n {
+            let (phi_prev, e_prev) = match k {
+                0 => (0.0, Vec2::new(1.0, 0.0)),
+                _ => (cfg.phi[k - 1], out.dirs[k - 1]),
+            };
+            let e = out.dirs[k];
+            let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
+            cfg.theta[k] = th;
+            if !(cfg.tip && k + 1 == self.n) {
+                cfg.phi[k] = phi_prev + th;
+            }
+        }
     }
 
     /// The forward pass of [`Self::eval_into`]: angles, joints and contact positions from the
-    /// proximal phalanx outwards; the phalanx directions in `dirs`. False when impossible.
+    /// proximal phalanx outwards; the phalanx directions in `out.dirs`. False when impossible.
     fn pose_into(
         &self,
         c: Vec2,
         mode: Mode,
         x: &[f64; MAX_PHALANGES],
-        cfg: &mut FingerConfig,
-        dirs: &mut [Vec2; MAX_PHALANGES],
+        out: &mut Evaluated,
+        pose: Pose,
     ) -> bool {
         let h = self.h;
-        let mut joint = Vec2::new(self.b, 0.0);
-        let mut phi_prev = 0.0;
-        let mut e_prev = Vec2::new(1.0, 0.0);
-        for k in 0..self.n {
+        let (cfg, dirs) = (&mut out.cfg, &mut out.dirs);
+        let (mut joint, mut phi_prev, mut e_prev) = match pose.start {
+            0 => (Vec2::new(self.b, 0.0), 0.0, Vec2::new(1.0, 0.0)),
+            s => (cfg.joints[s], cfg.phi[s - 1], dirs[s - 1]),
+        };
+        for k in pose.start..self.n {
+            let lazy = k >= pose.lazy_from;
             cfg.joints[k] = joint;
             let d = c - joint;
             let stop = stop_angle(&mode.stops, k, &self.joints[k]);
             let tip = mode.tip && k + 1 == self.n;
             let e = if tip {
-                let Some(e) = self.tip_pose(c, (joint, phi_prev, e_prev), stop, k, cfg) else {
+                let Some(e) = self.tip_pose(c, (joint, phi_prev, e_prev), stop, (k, lazy), cfg)
+                else {
                     return false;
                 };
                 e
@@ -454,9 +558,11 @@ impl FingerSolver {
                 }
                 let p = p2.sqrt();
                 let e = Vec2::new(p * d.x + h * d.y, p * d.y - h * d.x) / d2;
-                let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
-                cfg.theta[k] = th;
-                cfg.phi[k] = phi_prev + th;
+                if !lazy {
+                    let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
+                    cfg.theta[k] = th;
+                    cfg.phi[k] = phi_prev + th;
+                }
                 cfg.p[k] = p;
                 cfg.gap[k] = 0.0;
                 e
@@ -481,21 +587,21 @@ impl FingerSolver {
 
     /// The distal phalanx `k` touching with its tip corner K = J + l e + t n: its angle from
     /// |C − K| = r (or fixed by its stop, the distance then a residual the contact force must
-    /// zero), the object in the corner's normal cone. Writes θ, φ, p = l, the gap residual (on a
-    /// stop) and the corner's normal into `cfg`; returns e, or `None` when K cannot reach C.
+    /// zero), the object in the corner's normal cone. Writes θ (unless `lazy` and off a stop), φ,
+    /// p = l, the gap residual (on a stop) and the corner's normal into `cfg`; returns e, or
+    /// `None` when K cannot reach C.
     fn tip_pose(
         &self,
         c: Vec2,
         (joint, phi_prev, e_prev): (Vec2, f64, Vec2),
         stop: Option<f64>,
-        k: usize,
+        (k, lazy): (usize, bool),
         cfg: &mut FingerConfig,
     ) -> Option<Vec2> {
         let (l, t) = (self.lengths[k], self.thickness);
         let r = self.h - t;
         let d = c - joint;
-        let rho = l.hypot(t);
-        let alpha = t.atan2(l);
+        let (rho, alpha) = self.tip_corner;
         let phi = match stop {
             Some(th) => phi_prev + th,
             None => {
@@ -510,8 +616,11 @@ impl FingerSolver {
             }
         };
         let e = Vec2::new(phi.cos(), phi.sin());
-        let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
-        cfg.theta[k] = stop.unwrap_or(th);
+        match stop {
+            Some(th) => cfg.theta[k] = th,
+            None if lazy => {}
+            None => cfg.theta[k] = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e)),
+        }
         cfg.phi[k] = phi;
         cfg.p[k] = l;
         let corner = joint + e * l + Vec2::new(-e.y, e.x) * t;
@@ -537,23 +646,25 @@ impl FingerSolver {
         }
     }
 
-    /// [`Self::eval`] writing into `cfg` (all of its first N entries); false when impossible.
+    /// [`Self::eval`] writing into `out` (all of its first N entries, the angles as `pose`
+    /// asks); false when impossible.
     fn eval_into(
         &self,
         c: Vec2,
         mode: Mode,
         x: &[f64; MAX_PHALANGES],
         res: &mut [f64; MAX_PHALANGES],
-        cfg: &mut FingerConfig,
+        out: &mut Evaluated,
+        pose: Pose,
     ) -> bool {
         let n = self.n;
-        cfg.n = n;
-        cfg.set = mode.set;
-        cfg.stops = mode.stops;
-        let mut dirs = [Vec2::zeros(); MAX_PHALANGES];
-        if !self.pose_into(c, mode, x, cfg, &mut dirs) {
+        out.cfg.n = n;
+        out.cfg.set = mode.set;
+        out.cfg.stops = mode.stops;
+        if !self.pose_into(c, mode, x, out, pose) {
             return false;
         }
+        let (cfg, dirs) = (&mut out.cfg, &out.dirs);
         // T / F_a: exactly 1 at constant tension, without summing the take-up.
         let factor = match self.cable {
             CableLaw::Constant => 1.0,
@@ -634,16 +745,22 @@ impl FingerSolver {
         let free = &free[..m];
         let mut res = [0.0; MAX_PHALANGES];
         let mut x = *seed;
-        let mut bufs = [
-            FingerConfig::empty(self.n, set),
-            FingerConfig::empty(self.n, set),
-        ];
+        let mut bufs = [Evaluated::empty(self.n, set), Evaluated::empty(self.n, set)];
+        // Trial points need only their residuals; the configuration returned is completed.
+        let pose = Pose {
+            lazy_from: self.lazy_from(mode),
+            start: 0,
+        };
+        let done = |e: &mut Evaluated| {
+            self.complete_angles(e, pose.lazy_from);
+            e.cfg
+        };
         let mut cur = 0;
-        if !self.eval_into(c, mode, &x, &mut res, &mut bufs[0]) {
+        if !self.eval_into(c, mode, &x, &mut res, &mut bufs[0], pose) {
             return None;
         }
         if m == 0 {
-            return Some(bufs[0]);
+            return Some(done(&mut bufs[0]));
         }
         let norm = |r: &[f64; MAX_PHALANGES]| free.iter().map(|&j| r[j] * r[j]).sum::<f64>();
         let mut f0 = norm(&res);
@@ -651,11 +768,13 @@ impl FingerSolver {
         let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
         let mut dx = [0.0; MAX_PHALANGES];
         for _ in 0..60 {
-            if bufs[cur].residual < 1e-13 {
-                return Some(bufs[cur]);
+            if bufs[cur].cfg.residual < 1e-13 {
+                return Some(done(&mut bufs[cur]));
             }
             let other = 1 - cur;
-            if !self.jacobian(c, mode, free, (&x, &res), &mut jac, &mut bufs[other]) {
+            let [b0, b1] = &mut bufs;
+            let pair = if cur == 0 { (&*b0, b1) } else { (&*b1, b0) };
+            if !self.jacobian(c, (mode, pose), free, (&x, &res), &mut jac, pair) {
                 return None;
             }
             for (i, &ji) in free.iter().enumerate() {
@@ -672,7 +791,7 @@ impl FingerSolver {
                 for (i, &ji) in free.iter().enumerate() {
                     xt[ji] = x[ji] + alpha * dx[i];
                 }
-                if self.eval_into(c, mode, &xt, &mut r1, &mut bufs[other]) {
+                if self.eval_into(c, mode, &xt, &mut r1, &mut bufs[other], pose) {
                     let ft = norm(&r1);
                     if ft < f0 {
                         x = xt;
@@ -689,32 +808,44 @@ impl FingerSolver {
                 break;
             }
         }
-        (bufs[cur].residual < 1e-10).then_some(bufs[cur])
+        (bufs[cur].cfg.residual < 1e-10).then(|| done(&mut bufs[cur]))
     }
 
-    /// The numerical Jacobian of the free-joint residuals at `x` (with residuals `res`), by
-    /// forward differences (backward where a forward step leaves the valid range); false when
-    /// neither side evaluates. `scratch` is overwritten.
+    /// The numerical Jacobian of the free-joint residuals at `x` (with residuals `res`, the
+    /// evaluation `base`), by forward differences (backward where a forward step leaves the
+    /// valid range); false when neither side evaluates. `scratch` is overwritten. A column moves
+    /// the joints from its unknown's on: the phalanges before it keep `base`'s pose (the same
+    /// numbers a whole pose gives), unless one of them touches on a stop (its tangency residual
+    /// is read from the pose, and an evaluation clears it).
     #[inline]
     fn jacobian(
         &self,
         c: Vec2,
-        mode: Mode,
+        (mode, pose): (Mode, Pose),
         free: &[usize],
         (x, res): (&[f64; MAX_PHALANGES], &[f64; MAX_PHALANGES]),
         jac: &mut [[f64; MAX_PHALANGES]; MAX_PHALANGES],
-        scratch: &mut FingerConfig,
+        (base, scratch): (&Evaluated, &mut Evaluated),
     ) -> bool {
         let delta = 1e-7;
         let mut r1 = [0.0; MAX_PHALANGES];
+        let touch_stopped = (0..self.n).find(|&k| {
+            mode.set.contains(k) && stop_angle(&mode.stops, k, &self.joints[k]).is_some()
+        });
         for (q, &jq) in free.iter().enumerate() {
+            let start = match touch_stopped {
+                Some(k) if k < jq => 0,
+                _ => jq,
+            };
+            scratch.keep_pose_before(base, start);
+            let pose = Pose { start, ..pose };
             let mut xp = *x;
             xp[jq] += delta;
-            let sgn = if self.eval_into(c, mode, &xp, &mut r1, scratch) {
+            let sgn = if self.eval_into(c, mode, &xp, &mut r1, scratch, pose) {
                 1.0
             } else {
                 xp[jq] = x[jq] - delta;
-                if !self.eval_into(c, mode, &xp, &mut r1, scratch) {
+                if !self.eval_into(c, mode, &xp, &mut r1, scratch, pose) {
                     return false;
                 }
                 -1.0
@@ -755,10 +886,14 @@ impl FingerSolver {
         let mut th2 = [0.0; MAX_PHALANGES];
         // One scratch configuration for every sample (the mode is fixed, so each evaluation
         // writes what it reads).
-        let mut scratch = FingerConfig::empty(self.n, mode.set);
+        let mut scratch = Evaluated::empty(self.n, mode.set);
+        let pose = Pose {
+            lazy_from: self.lazy_from(mode),
+            start: 0,
+        };
         let mut resid = |x: f64| -> Option<f64> {
             th2[k] = x;
-            self.eval_into(c, mode, &th2, &mut r2, &mut scratch)
+            self.eval_into(c, mode, &th2, &mut r2, &mut scratch, pose)
                 .then_some(r2[k])
         };
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
@@ -1111,5 +1246,139 @@ mod tests {
             assert!((cfg.gap[j] - expected).abs() < 1e-12);
             assert!(cfg.gap[j] > 0.0);
         }
+    }
+
+    /// Every mode of `hand`'s finger (contact sets, the tip corner, the first joint on its lower
+    /// stop or not) at a grid of object positions and unknowns: what `f` checks of each.
+    fn every_evaluation(
+        hand: &Hand,
+        mut f: impl FnMut(&FingerSolver, Vec2, Mode, [f64; MAX_PHALANGES]),
+    ) {
+        let solver = FingerSolver::new(hand, 0.03);
+        let n = hand.phalanges();
+        for set in 0..(1u32 << n) {
+            for (tip, at_min) in [(false, 0), (true, 0), (false, 1), (true, 1)] {
+                let mode = Mode {
+                    set: ContactSet(set),
+                    stops: Stops {
+                        at_min: ContactSet(at_min),
+                        at_max: ContactSet(0),
+                    },
+                    tip,
+                };
+                for (cx, cy) in [(0.0, 0.07), (0.01, 0.09), (-0.02, 0.11), (0.03, 0.05)] {
+                    for a in [0.1, 0.4, 0.9] {
+                        let mut x = [0.0; MAX_PHALANGES];
+                        for (j, xj) in x.iter_mut().enumerate().take(n) {
+                            *xj = a * (j as f64 + 1.0);
+                        }
+                        f(&solver, Vec2::new(cx, cy), mode, x);
+                    }
+                }
+            }
+        }
+    }
+
+    fn hands() -> Vec<Hand> {
+        let mut out = Vec::new();
+        for (lengths, radii) in [
+            (vec![0.08, 0.08], vec![0.01, 0.005]),
+            (vec![0.053, 0.053, 0.054], vec![0.01, 0.007, 0.004]),
+        ] {
+            for corner in [false, true] {
+                let mut hand = Hand::new(0.03, 0.0085, 22.0, lengths.clone(), radii.clone());
+                hand.fingertip_corner = corner;
+                out.push(hand);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn a_residual_only_pose_completed_is_the_full_pose_bit_for_bit() {
+        let mut checked = 0;
+        for hand in hands() {
+            every_evaluation(&hand, |solver, c, mode, x| {
+                let (mut full, mut lazy) = (
+                    Evaluated::empty(solver.n, mode.set),
+                    Evaluated::empty(solver.n, mode.set),
+                );
+                let (mut r_full, mut r_lazy) = ([0.0; MAX_PHALANGES], [0.0; MAX_PHALANGES]);
+                let pose = Pose {
+                    lazy_from: solver.lazy_from(mode),
+                    start: 0,
+                };
+                let ok_full = solver.eval_into(c, mode, &x, &mut r_full, &mut full, Pose::FULL);
+                let ok_lazy = solver.eval_into(c, mode, &x, &mut r_lazy, &mut lazy, pose);
+                assert_eq!(ok_full, ok_lazy, "{mode:?} at {c:?}");
+                if !ok_full {
+                    return;
+                }
+                assert_eq!(
+                    r_full.map(f64::to_bits),
+                    r_lazy.map(f64::to_bits),
+                    "{mode:?} at {c:?}"
+                );
+                solver.complete_angles(&mut lazy, pose.lazy_from);
+                assert!(lazy.cfg.is_the_same(&full.cfg), "{mode:?} at {c:?}");
+                checked += 1;
+            });
+        }
+        assert!(checked > 100, "only {checked} evaluations were possible");
+    }
+
+    #[test]
+    fn a_jacobian_column_from_its_joint_on_gives_the_full_residuals() {
+        let mut checked = 0;
+        for hand in hands() {
+            every_evaluation(&hand, |solver, c, mode, x| {
+                let pose = Pose {
+                    lazy_from: solver.lazy_from(mode),
+                    start: 0,
+                };
+                let mut base = Evaluated::empty(solver.n, mode.set);
+                let mut res = [0.0; MAX_PHALANGES];
+                if !solver.eval_into(c, mode, &x, &mut res, &mut base, pose) {
+                    return;
+                }
+                let free: Vec<usize> = (0..solver.n).filter(|&j| mode.unknown(j)).collect();
+                let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
+                let mut scratch = Evaluated::empty(solver.n, mode.set);
+                if !solver.jacobian(
+                    c,
+                    (mode, pose),
+                    &free,
+                    (&x, &res),
+                    &mut jac,
+                    (&base, &mut scratch),
+                ) {
+                    return;
+                }
+                // The same columns from whole poses.
+                for (q, &jq) in free.iter().enumerate() {
+                    let mut xp = x;
+                    let mut r1 = [0.0; MAX_PHALANGES];
+                    let mut whole = Evaluated::empty(solver.n, mode.set);
+                    xp[jq] += 1e-7;
+                    let sgn = if solver.eval_into(c, mode, &xp, &mut r1, &mut whole, pose) {
+                        1.0
+                    } else {
+                        xp[jq] = x[jq] - 1e-7;
+                        assert!(solver.eval_into(c, mode, &xp, &mut r1, &mut whole, pose));
+                        -1.0
+                    };
+                    for (i, &ji) in free.iter().enumerate() {
+                        let expected = sgn * (r1[ji] - res[ji]) / 1e-7;
+                        assert_eq!(
+                            jac[i][q].to_bits(),
+                            expected.to_bits(),
+                            "{mode:?} at {c:?}, column {q}"
+                        );
+                    }
+                    checked += 1;
+                }
+            });
+        }
+        assert!(checked > 100, "only {checked} columns were checked");
     }
 }
