@@ -20,7 +20,7 @@ pub use summary::{
 use super::grasp::Grasp;
 use super::{HandState, NoEquilibrium, StaticModel};
 use crate::math::{golden_max, interpolate, peak};
-use crate::model::{ContactEvent, Contacts, Scenario};
+use crate::model::{ContactEvent, ContactSet, Contacts, Scenario, Stops};
 use track::{same_contacts, PullLine, TrackError, Tracked};
 
 /// Settings of a hold curve.
@@ -117,10 +117,23 @@ pub enum CurveEnd {
     Palm,
     /// The configured maximum travel was reached.
     MaxTravel,
+    /// The equilibrium alternates between two finger configurations far apart, each losing
+    /// feasibility within nanometres of being entered ([`CHATTER_REVERSALS`] reversals, each
+    /// within [`CHATTER_SPAN`] event tolerances of the last): a snap-through that a
+    /// quasi-static curve cannot follow. The curve ends where it was found.
+    Chatter,
 }
 
+/// How many consecutive contact changes that each undo the one before end a curve as
+/// [`CurveEnd::Chatter`].
+pub const CHATTER_REVERSALS: u32 = 16;
+
+/// How close (in event tolerances) a contact change must follow the last for a reversal to
+/// count as chatter.
+pub const CHATTER_SPAN: f64 = 1e3;
+
 impl std::fmt::Display for CurveEnd {
-    /// The serde name: `fold`, `no_finger_equilibrium`, `palm`, `max_travel`.
+    /// The serde name: `fold`, `no_finger_equilibrium`, `palm`, `max_travel`, `chatter`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         crate::model::write_serde_name(self, f)
     }
@@ -202,6 +215,17 @@ struct Walk<'a> {
     k_next: u64,
     /// The step to try next (m).
     du: f64,
+    /// The last contact change: where (m), and the modes before and after it.
+    last_change: Option<(f64, Modes, Modes)>,
+    /// How many changes in a row undid the one before within [`CHATTER_SPAN`] tolerances.
+    reversals: u32,
+}
+
+/// Both fingers' modes ([`crate::statics::FingerConfig::mode`]), left then right.
+type Modes = [(ContactSet, Stops, bool, bool); 2];
+
+fn modes(t: &Tracked) -> Modes {
+    [t.state.left.mode(), t.state.right.mode()]
 }
 
 impl<'a> Walk<'a> {
@@ -222,6 +246,8 @@ impl<'a> Walk<'a> {
             dvdu: 0.0,
             k_next: 1,
             du: opts.sample_step_m,
+            last_change: None,
+            reversals: 0,
         }
     }
 
@@ -252,6 +278,9 @@ impl<'a> Walk<'a> {
             }
             Ok(new) => {
                 let (lo, lo_t, hi, hi_t) = self.locate_event(target, new);
+                if self.chatters(lo, &lo_t, &hi_t) {
+                    return Some(CurveEnd::Chatter);
+                }
                 self.record_event(lo, &lo_t, hi, &hi_t);
                 if hi - lo > 0.0 {
                     self.dvdu = ((hi_t.v - lo_t.v) / (hi - lo)).clamp(-1e3, 1e3);
@@ -268,6 +297,19 @@ impl<'a> Walk<'a> {
             Err(TrackError::NoEquilibrium(NoEquilibrium::BelowPalm { .. })) => Some(CurveEnd::Palm),
             Err(TrackError::NoEquilibrium(_)) => Some(CurveEnd::NoFingerEquilibrium),
         }
+    }
+
+    /// Whether the change located at `lo` (from `lo_t` to `hi_t`) completes a run of
+    /// [`CHATTER_REVERSALS`] reversals: each back to the modes before the last change, within
+    /// [`CHATTER_SPAN`] event tolerances of it.
+    fn chatters(&mut self, lo: f64, lo_t: &Tracked, hi_t: &Tracked) -> bool {
+        let (before, after) = (modes(lo_t), modes(hi_t));
+        let reverses = self.last_change.is_some_and(|(u, b, a)| {
+            a == before && b == after && lo - u <= CHATTER_SPAN * self.opts.event_tol_m
+        });
+        self.reversals = if reverses { self.reversals + 1 } else { 0 };
+        self.last_change = Some((lo, before, after));
+        self.reversals >= CHATTER_REVERSALS
     }
 
     /// The object is at `u` in state `t`; a sample point when `u` is the next sample.
