@@ -296,12 +296,15 @@ fn peak_checks(
 
 /// End reasons that differ by design and are paired: the static model's fold, where the stable
 /// equilibrium across the pull vanishes, is where the rig's object snaps sideways (or, without
-/// a snap, is released); the static curve's end at a fingertip is the rig's release or snap.
-pub const PAIRED_ENDS: [(&str, &str); 4] = [
+/// a snap, is released); the static curve's end at a fingertip is the rig's release or snap, and
+/// so is its chatter between two finger configurations (a snap-through).
+pub const PAIRED_ENDS: [(&str, &str); 6] = [
     ("fold", "snap"),
     ("fold", "released"),
     ("no_finger_equilibrium", "released"),
     ("no_finger_equilibrium", "snap"),
+    ("chatter", "snap"),
+    ("chatter", "released"),
 ];
 
 /// Whether two end reasons differ by design ([`PAIRED_ENDS`]).
