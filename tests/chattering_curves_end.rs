@@ -34,7 +34,7 @@ fn a_curve_that_flips_between_two_finger_configurations_ends_as_chatter() {
     let opts = HoldOptions::for_scenario(&s);
     // The direction the weakest-direction search hung on. Should the solver's last bits move,
     // this exact direction may no longer chatter: find the new one by a 1e-9 rad scan.
-    let w = 1.20692656802430295e-2;
+    let w = 0.01206926568024303;
     let curve = hold_curve(&model, &grasp, w, &opts);
     assert_eq!(
         curve.end,

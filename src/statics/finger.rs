@@ -724,6 +724,18 @@ impl FingerSolver {
         true
     }
 
+    /// The phalanges whose slots are unknowns of `mode` ([`Mode::unknown`]), in order, and how
+    /// many there are.
+    fn unknowns(&self, mode: Mode) -> ([usize; MAX_PHALANGES], usize) {
+        let mut free = [0usize; MAX_PHALANGES];
+        let mut m = 0;
+        for j in (0..self.n).filter(|&j| mode.unknown(j)) {
+            free[m] = j;
+            m += 1;
+        }
+        (free, m)
+    }
+
     /// Solve `mode` by damped Newton from `seed` (the unknowns of `eval`: angles of free
     /// joints, scaled forces of touching phalanges on stops; other entries are ignored). No
     /// feasibility check.
@@ -733,19 +745,14 @@ impl FingerSolver {
         mode: Mode,
         seed: &[f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
-        let set = mode.set;
-        let mut free = [0usize; MAX_PHALANGES];
-        let mut m = 0;
-        for j in 0..self.n {
-            if mode.unknown(j) {
-                free[m] = j;
-                m += 1;
-            }
-        }
+        let (free, m) = self.unknowns(mode);
         let free = &free[..m];
         let mut res = [0.0; MAX_PHALANGES];
         let mut x = *seed;
-        let mut bufs = [Evaluated::empty(self.n, set), Evaluated::empty(self.n, set)];
+        let mut bufs = [
+            Evaluated::empty(self.n, mode.set),
+            Evaluated::empty(self.n, mode.set),
+        ];
         // Trial points need only their residuals; the configuration returned is completed.
         let pose = Pose {
             lazy_from: self.lazy_from(mode),
