@@ -20,7 +20,7 @@ pub use summary::{
 use super::grasp::Grasp;
 use super::{HandState, NoEquilibrium, StaticModel};
 use crate::math::{golden_max, interpolate, peak};
-use crate::model::{ContactEvent, ContactSet, Contacts, Scenario, Stops};
+use crate::model::{ContactEvent, Contacts, Scenario};
 use track::{same_contacts, PullLine, TrackError, Tracked};
 
 /// Settings of a hold curve.
@@ -117,19 +117,20 @@ pub enum CurveEnd {
     Palm,
     /// The configured maximum travel was reached.
     MaxTravel,
-    /// The equilibrium alternates between two finger configurations far apart, each losing
-    /// feasibility within nanometres of being entered ([`CHATTER_REVERSALS`] reversals, each
-    /// within [`CHATTER_SPAN`] event tolerances of the last): a snap-through that a
-    /// quasi-static curve cannot follow. The curve ends where it was found.
+    /// The equilibrium keeps jumping between finger configurations, each losing feasibility
+    /// within nanometres of being entered: [`CHATTER_CHANGES`] contact changes in a row, each
+    /// within [`CHATTER_SPAN`] event tolerances of the last. A snap-through that a quasi-static
+    /// curve cannot follow; the walk would otherwise creep on by nanometres. The curve ends where
+    /// it was found.
     Chatter,
 }
 
-/// How many consecutive contact changes that each undo the one before end a curve as
+/// How many contact changes in a row, each close to the last, end a curve as
 /// [`CurveEnd::Chatter`].
-pub const CHATTER_REVERSALS: u32 = 16;
+pub const CHATTER_CHANGES: u32 = 16;
 
-/// How close (in event tolerances) a contact change must follow the last for a reversal to
-/// count as chatter.
+/// How close (in event tolerances) a contact change must follow the last to count towards
+/// [`CHATTER_CHANGES`]: 1 µm at the default 1e-9 m.
 pub const CHATTER_SPAN: f64 = 1e3;
 
 impl std::fmt::Display for CurveEnd {
@@ -215,17 +216,10 @@ struct Walk<'a> {
     k_next: u64,
     /// The step to try next (m).
     du: f64,
-    /// The last contact change: where (m), and the modes before and after it.
-    last_change: Option<(f64, Modes, Modes)>,
-    /// How many changes in a row undid the one before within [`CHATTER_SPAN`] tolerances.
-    reversals: u32,
-}
-
-/// Both fingers' modes ([`crate::statics::FingerConfig::mode`]), left then right.
-type Modes = [(ContactSet, Stops, bool, bool); 2];
-
-fn modes(t: &Tracked) -> Modes {
-    [t.state.left.mode(), t.state.right.mode()]
+    /// Where the last contact change was located (m).
+    last_change_m: Option<f64>,
+    /// How many changes in a row followed the one before within [`CHATTER_SPAN`] tolerances.
+    close_changes: u32,
 }
 
 impl<'a> Walk<'a> {
@@ -246,8 +240,8 @@ impl<'a> Walk<'a> {
             dvdu: 0.0,
             k_next: 1,
             du: opts.sample_step_m,
-            last_change: None,
-            reversals: 0,
+            last_change_m: None,
+            close_changes: 0,
         }
     }
 
@@ -278,7 +272,7 @@ impl<'a> Walk<'a> {
             }
             Ok(new) => {
                 let (lo, lo_t, hi, hi_t) = self.locate_event(target, new);
-                if self.chatters(lo, &lo_t, &hi_t) {
+                if self.chatters(lo) {
                     return Some(CurveEnd::Chatter);
                 }
                 self.record_event(lo, &lo_t, hi, &hi_t);
@@ -299,17 +293,15 @@ impl<'a> Walk<'a> {
         }
     }
 
-    /// Whether the change located at `lo` (from `lo_t` to `hi_t`) completes a run of
-    /// [`CHATTER_REVERSALS`] reversals: each back to the modes before the last change, within
-    /// [`CHATTER_SPAN`] event tolerances of it.
-    fn chatters(&mut self, lo: f64, lo_t: &Tracked, hi_t: &Tracked) -> bool {
-        let (before, after) = (modes(lo_t), modes(hi_t));
-        let reverses = self.last_change.is_some_and(|(u, b, a)| {
-            a == before && b == after && lo - u <= CHATTER_SPAN * self.opts.event_tol_m
-        });
-        self.reversals = if reverses { self.reversals + 1 } else { 0 };
-        self.last_change = Some((lo, before, after));
-        self.reversals >= CHATTER_REVERSALS
+    /// Whether the change located at `lo` completes a run of [`CHATTER_CHANGES`] changes, each
+    /// within [`CHATTER_SPAN`] event tolerances of the one before.
+    fn chatters(&mut self, lo: f64) -> bool {
+        let close = self
+            .last_change_m
+            .is_some_and(|u| lo - u <= CHATTER_SPAN * self.opts.event_tol_m);
+        self.close_changes = if close { self.close_changes + 1 } else { 0 };
+        self.last_change_m = Some(lo);
+        self.close_changes >= CHATTER_CHANGES
     }
 
     /// The object is at `u` in state `t`; a sample point when `u` is the next sample.
