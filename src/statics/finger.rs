@@ -44,6 +44,12 @@ pub enum CableLaw {
     },
 }
 
+/// θ, the angle from direction `e_prev` to direction `e` (flexion positive): one formula for a
+/// pose and for the angles a residual-only pose completes later, so both give the same bits.
+fn relative_angle(e_prev: Vec2, e: Vec2) -> f64 {
+    (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e))
+}
+
 /// The angle joint `j` is held at when `stops` puts it on a stop.
 fn stop_angle(stops: &Stops, j: usize, joint: &Joint) -> Option<f64> {
     if stops.at_min.contains(j) {
@@ -482,6 +488,15 @@ impl FingerSolver {
             .then_some(out.cfg)
     }
 
+    /// The pose of Newton's trial points and of residual scans in `mode`: whole, but for the
+    /// angles no residual reads ([`Self::lazy_from`]).
+    fn residual_pose(&self, mode: Mode) -> Pose {
+        Pose {
+            lazy_from: self.lazy_from(mode),
+            start: 0,
+        }
+    }
+
     /// Where a residual-only evaluation of `mode` may leave angles out ([`Pose::lazy_from`]):
     /// past the last phalanx whose pose reads the angle φ of the one before it (a free phalanx,
     /// one on a stop), when nothing else reads a touching phalanx's angle: no springs, and a
@@ -512,7 +527,7 @@ impl FingerSolver {
                 _ => (cfg.phi[k - 1], out.dirs[k - 1]),
             };
             let e = out.dirs[k];
-            let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
+            let th = relative_angle(e_prev, e);
             cfg.theta[k] = th;
             if !(cfg.tip && k + 1 == self.n) {
                 cfg.phi[k] = phi_prev + th;
@@ -559,7 +574,7 @@ impl FingerSolver {
                 let p = p2.sqrt();
                 let e = Vec2::new(p * d.x + h * d.y, p * d.y - h * d.x) / d2;
                 if !lazy {
-                    let th = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e));
+                    let th = relative_angle(e_prev, e);
                     cfg.theta[k] = th;
                     cfg.phi[k] = phi_prev + th;
                 }
@@ -619,7 +634,7 @@ impl FingerSolver {
         match stop {
             Some(th) => cfg.theta[k] = th,
             None if lazy => {}
-            None => cfg.theta[k] = (e_prev.x * e.y - e_prev.y * e.x).atan2(e_prev.dot(&e)),
+            None => cfg.theta[k] = relative_angle(e_prev, e),
         }
         cfg.phi[k] = phi;
         cfg.p[k] = l;
@@ -754,10 +769,7 @@ impl FingerSolver {
             Evaluated::empty(self.n, mode.set),
         ];
         // Trial points need only their residuals; the configuration returned is completed.
-        let pose = Pose {
-            lazy_from: self.lazy_from(mode),
-            start: 0,
-        };
+        let pose = self.residual_pose(mode);
         let done = |e: &mut Evaluated| {
             self.complete_angles(e, pose.lazy_from);
             e.cfg
@@ -894,10 +906,7 @@ impl FingerSolver {
         // One scratch configuration for every sample (the mode is fixed, so each evaluation
         // writes what it reads).
         let mut scratch = Evaluated::empty(self.n, mode.set);
-        let pose = Pose {
-            lazy_from: self.lazy_from(mode),
-            start: 0,
-        };
+        let pose = self.residual_pose(mode);
         let mut resid = |x: f64| -> Option<f64> {
             th2[k] = x;
             self.eval_into(c, mode, &th2, &mut r2, &mut scratch, pose)
@@ -1311,10 +1320,7 @@ mod tests {
                     Evaluated::empty(solver.n, mode.set),
                 );
                 let (mut r_full, mut r_lazy) = ([0.0; MAX_PHALANGES], [0.0; MAX_PHALANGES]);
-                let pose = Pose {
-                    lazy_from: solver.lazy_from(mode),
-                    start: 0,
-                };
+                let pose = solver.residual_pose(mode);
                 let ok_full = solver.eval_into(c, mode, &x, &mut r_full, &mut full, Pose::FULL);
                 let ok_lazy = solver.eval_into(c, mode, &x, &mut r_lazy, &mut lazy, pose);
                 assert_eq!(ok_full, ok_lazy, "{mode:?} at {c:?}");
@@ -1339,22 +1345,20 @@ mod tests {
         let mut checked = 0;
         for hand in hands() {
             every_evaluation(&hand, |solver, c, mode, x| {
-                let pose = Pose {
-                    lazy_from: solver.lazy_from(mode),
-                    start: 0,
-                };
+                let pose = solver.residual_pose(mode);
                 let mut base = Evaluated::empty(solver.n, mode.set);
                 let mut res = [0.0; MAX_PHALANGES];
                 if !solver.eval_into(c, mode, &x, &mut res, &mut base, pose) {
                     return;
                 }
-                let free: Vec<usize> = (0..solver.n).filter(|&j| mode.unknown(j)).collect();
+                let (free, m) = solver.unknowns(mode);
+                let free = &free[..m];
                 let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
                 let mut scratch = Evaluated::empty(solver.n, mode.set);
                 if !solver.jacobian(
                     c,
                     (mode, pose),
-                    &free,
+                    free,
                     (&x, &res),
                     &mut jac,
                     (&base, &mut scratch),
