@@ -74,6 +74,140 @@ where
     Some(b)
 }
 
+/// One probe of [`locate_switch`]: which side of the switch `x` is on, its value, and the
+/// signed distance to the switch the caller can tell there (≥ 0 before it, ≤ 0 after it).
+pub enum Probe<T> {
+    /// Before the switch: the value and its (non-negative) indicator.
+    Before(T, f64),
+    /// After it: the value, if there is one, and its (non-positive) indicator, if known.
+    After(Option<T>, Option<f64>),
+}
+
+/// An end of a [`locate_switch`] bracket: where, the value there and its indicator.
+#[derive(Clone, Copy, Debug)]
+pub struct Probed<T> {
+    /// The position.
+    pub x: f64,
+    /// The value there.
+    pub value: T,
+    /// The signed indicator there, when known.
+    pub s: Option<f64>,
+}
+
+/// Shrink a bracket `(before, after]` of a switch (a predicate that holds at `before.x` and
+/// not at `after.x`) to at most `xtol`, each probe classified by `probe` exactly as a bisection
+/// would classify it: the ends always straddle the switch, and the result is a bisection's to
+/// within `xtol`. Where the sides carry an indicator that is continuous up to the switch and
+/// vanishes there (a margin before it, minus a margin after it), the probes are placed where
+/// the indicator extrapolates to zero: by the secant through the last two probes on the side
+/// the last probe fell on, else by regula falsi across the bracket. The two sides may meet at
+/// a kink (a contact force that vanishes before a switch and a gap that opens after it, at
+/// other rates), which is why one side's secant is preferred to interpolation across.
+/// - Once the estimate moves by less than `xtol`/2, the next probe goes `xtol`/2 past it to
+///   the far side, which closes the bracket.
+/// - Every probe stays `xtol`/2 inside the bracket.
+/// - Bisection takes over after two probes that neither halved the bracket nor halved the
+///   estimate's last move, where an indicator is missing or exactly zero, and after 64 probes.
+///
+/// Typically 4-6 probes where bisection takes log2(width/xtol), 20 from 1 mm to 1 nm.
+pub fn locate_switch<T: Copy>(
+    mut before: Probed<T>,
+    mut after: Probed<T>,
+    xtol: f64,
+    mut probe: impl FnMut(f64, &Probed<T>) -> Probe<T>,
+) -> (Probed<T>, Probed<T>) {
+    // The probe before each end on its side (x, indicator), and where the last probe fell.
+    let mut prev_before: Option<(f64, f64)> = None;
+    let mut prev_after: Option<(f64, f64)> = None;
+    let mut last_before: Option<bool> = None;
+    let mut reference_width = after.x - before.x;
+    let mut stalled = 0;
+    let (mut last_estimate, mut last_change): (Option<f64>, f64) = (None, f64::INFINITY);
+    let mut probes = 0;
+    while after.x - before.x > xtol {
+        probes += 1;
+        let (a, b) = (before.x, after.x);
+        let estimate = switch_estimate((&before, prev_before), (&after, prev_after), last_before)
+            .filter(|_| stalled < 2 && probes < 64);
+        let change = match (estimate, last_estimate) {
+            (Some(e), Some(l)) => (e - l).abs(),
+            _ => f64::INFINITY,
+        };
+        // An estimate that stopped moving is the switch to well within `xtol`: the next probe
+        // goes just past it, to the far side, and closes the bracket.
+        let x = match estimate {
+            Some(e) if change < 0.5 * xtol => match last_before {
+                Some(true) => e + 0.5 * xtol,
+                _ => e - 0.5 * xtol,
+            },
+            Some(e) => e,
+            None => 0.5 * (a + b),
+        }
+        .clamp(a + 0.5 * xtol, b - 0.5 * xtol);
+        last_estimate = estimate;
+        match probe(x, &before) {
+            Probe::Before(value, s) => {
+                prev_before = before.s.map(|s| (before.x, s));
+                before = Probed {
+                    x,
+                    value,
+                    s: Some(s),
+                };
+                last_before = Some(true);
+            }
+            Probe::After(value, s) => {
+                prev_after = after.s.map(|s| (after.x, s));
+                after = Probed {
+                    x,
+                    value: value.unwrap_or(after.value),
+                    s: if value.is_some() { s } else { None },
+                };
+                last_before = Some(false);
+            }
+        }
+        let converging = change < 0.5 * last_change;
+        last_change = change;
+        if after.x - before.x <= 0.5 * reference_width || converging {
+            reference_width = reference_width.min(after.x - before.x);
+            stalled = 0;
+        } else {
+            stalled += 1;
+        }
+    }
+    (before, after)
+}
+
+/// Where [`locate_switch`]'s indicators put the switch: by the secant through the last two
+/// probes on the side the last probe fell on (`last_before`), else by regula falsi across
+/// the bracket; `None` without usable indicators.
+fn switch_estimate<T>(
+    (before, prev_before): (&Probed<T>, Option<(f64, f64)>),
+    (after, prev_after): (&Probed<T>, Option<(f64, f64)>),
+    last_before: Option<bool>,
+) -> Option<f64> {
+    let (a, b) = (before.x, after.x);
+    let secant = |p: Option<(f64, f64)>, end: &Probed<T>| -> Option<f64> {
+        let ((x0, s0), (x1, s1)) = (p?, (end.x, end.s?));
+        let slope = (s1 - s0) / (x1 - x0);
+        (slope < 0.0).then(|| x1 - s1 / slope)
+    };
+    // A side's indicator past zero says the switch is at that end (an indicator of exactly
+    // zero says nothing: a constraint that holds as an equality on that side).
+    let cross = match (before.s, after.s) {
+        (Some(sa), _) if sa < 0.0 => Some(a),
+        (_, Some(sb)) if sb > 0.0 => Some(b),
+        (Some(sa), Some(sb)) if sa > 0.0 && sb < 0.0 => Some(a + (b - a) * sa / (sa - sb)),
+        _ => None,
+    };
+    match last_before {
+        Some(true) => secant(prev_before, before),
+        Some(false) => secant(prev_after, after),
+        None => None,
+    }
+    .filter(|x| x.is_finite())
+    .or(cross)
+}
+
 /// Golden section's bracket of a maximum: a < c < d < b, with f(c) and f(d) known.
 struct GoldenBracket {
     g: f64,
@@ -282,6 +416,71 @@ pub fn solve_linear<const M: usize>(a: &mut [[f64; M]; M], b: &mut [f64; M], m: 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Locate the switch at `r` in (0, 1] to 1e-9 with the indicators `before` and `after` (None:
+    /// none known there): the bracket and the number of probes.
+    fn switch_at(
+        r: f64,
+        before: impl Fn(f64) -> f64,
+        after: impl Fn(f64) -> Option<f64>,
+    ) -> (f64, f64, usize) {
+        let mut probes = 0;
+        let (lo, hi) = locate_switch(
+            Probed {
+                x: 0.0,
+                value: (),
+                s: Some(before(0.0)),
+            },
+            Probed {
+                x: 1.0,
+                value: (),
+                s: after(1.0),
+            },
+            1e-9,
+            |x, _| {
+                probes += 1;
+                if x <= r {
+                    Probe::Before((), before(x))
+                } else {
+                    Probe::After(Some(()), after(x))
+                }
+            },
+        );
+        (lo.x, hi.x, probes)
+    }
+
+    #[test]
+    fn a_switch_at_a_kink_is_located_in_a_few_probes() {
+        let r = 0.313_7;
+        // A contact force that vanishes at one rate before, a gap that opens at another after.
+        let (lo, hi, probes) = switch_at(r, |x| 5.0 * (r - x), |x| Some(1.3 * (r - x)));
+        assert!(lo <= r && r < hi && hi - lo <= 1e-9, "({lo}, {hi}]");
+        assert!(probes <= 8, "{probes} probes, bisection takes 30");
+        // A margin that vanishes like a square root (a fold) on one side.
+        let (lo, hi, probes) = switch_at(r, |x| (r - x).sqrt(), |x| Some(2.0 * (r - x)));
+        assert!(lo <= r && r < hi && hi - lo <= 1e-9, "({lo}, {hi}]");
+        assert!(probes <= 12, "{probes} probes");
+        // A margin a little negative just before the switch (within a feasibility tolerance).
+        let (lo, hi, _) = switch_at(r, |x| (r - x) - 1e-12, |x| Some(r - x));
+        assert!(lo <= r && r < hi && hi - lo <= 1e-9, "({lo}, {hi}]");
+    }
+
+    #[test]
+    fn a_switch_without_indicators_is_bisected() {
+        let r = 0.713_3;
+        let (lo, hi, probes) = switch_at(r, |_| 0.0, |_| None);
+        let (mut a, mut b) = (0.0, 1.0);
+        while b - a > 1e-9 {
+            let m = 0.5 * (a + b);
+            if m <= r {
+                a = m
+            } else {
+                b = m
+            }
+        }
+        assert_eq!((lo.to_bits(), hi.to_bits()), (a.to_bits(), b.to_bits()));
+        assert_eq!(probes, 30);
+    }
 
     #[test]
     fn brent_finds_cubic_root() {

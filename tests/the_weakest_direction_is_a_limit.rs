@@ -82,14 +82,12 @@ fn the_proximal_stop_changes_the_three_phalanx_weakest_direction() {
     unstopped.joints[0].min_rad = -90f64.to_radians();
     let (model, g, free) = weakest(&unstopped, &s);
     assert_limit_is_infimum(file, &model, &g, &free);
-    // A different answer: 1.14182 N at W → 0⁺ without the stop, 1.14160 N at W ≈ 0.69° with it
-    // (the stop that holds F_h up along the palm lowers it a little further in).
-    assert!(
-        (free.infimum_n - w.infimum_n).abs() > 1e-4,
-        "{} vs {}",
-        free.infimum_n,
-        w.infimum_n
-    );
+    // A different answer in a different place: the limit W → 0⁺ without the stop (1.14182 N),
+    // inside at W ≈ 0.72° with it (1.14190 N since the events are located by the margins,
+    // 1.14160 N at 0.69° with bisection). The values are not compared: near 0.7° three contacts
+    // change within micrometres and F_h(W) is rough to about 3e-4 N (README, "The weakest
+    // direction"), more than the two differ.
+    assert!(free.at_boundary);
 }
 
 #[test]

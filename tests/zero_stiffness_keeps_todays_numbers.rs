@@ -1,18 +1,33 @@
 //! Real fingers must not move the paper's idealised finger: with no springs (or springs of zero
 //! stiffness, whatever their rest angle), the default stops and a constant tension, `static
-//! --json` gives every number it gave before springs, stops and cables existed, bit for bit.
-//! The references in `tests/golden/` were written by the last version without them
-//! (commit 87b80b9); the weakest-direction search is left out (`--no-weakest`), because the
-//! proximal stop changes the three-phalanx hand's answer there (see
-//! `the_weakest_direction_is_a_limit.rs`).
+//! --json` gives the numbers it gave before springs, stops and cables existed.
+//! - The two spellings of the idealised finger (no keys, or every key at its idealised value)
+//!   agree bit for bit.
+//! - Both agree with the references in `tests/golden/`, written by the last version without
+//!   real fingers (commit 87b80b9), to [`EVENT_SLACK`]. They agreed bit for bit until the
+//!   contact changes were located by the feasibility margins instead of bisection (both to
+//!   1e-9 m, so the events moved by up to 0.9 nm and the peaks at them by up to 0.35 µN).
+//!
+//! The weakest-direction search is left out (`--no-weakest`), because the proximal stop changes
+//! the three-phalanx hand's answer there (see `the_weakest_direction_is_a_limit.rs`).
 
 mod common;
 
 use serde_json::Value;
 
-/// Every value of `reference` is in `new` at the same path, equal to the bit; `new` may have
-/// more keys. `skip` lists keys whose values may differ (the file name).
-fn contains(reference: &Value, new: &Value, path: &str, skip: &[&str], diffs: &mut Vec<String>) {
+/// How far a number may be from the references (in its unit, mm or N): twice the event
+/// tolerance of 1e-9 m, in mm, which also bounds the forces at the events (about 400 N/m times
+/// 1e-9 m) with room to spare. Counts, names and contact labels must be equal.
+const EVENT_SLACK: f64 = 2e-6;
+
+/// Every value of `reference` is in `new` at the same path, within `slack` (0: equal to the
+/// bit); `new` may have more keys. `skip` lists keys whose values may differ (the file name).
+fn contains(
+    reference: &Value,
+    new: &Value,
+    (path, skip, slack): (&str, &[&str], f64),
+    diffs: &mut Vec<String>,
+) {
     match (reference, new) {
         (Value::Object(a), Value::Object(b)) => {
             for (k, va) in a {
@@ -20,7 +35,7 @@ fn contains(reference: &Value, new: &Value, path: &str, skip: &[&str], diffs: &m
                     continue;
                 }
                 match b.get(k) {
-                    Some(vb) => contains(va, vb, &format!("{path}.{k}"), skip, diffs),
+                    Some(vb) => contains(va, vb, (&format!("{path}.{k}"), skip, slack), diffs),
                     None => diffs.push(format!("{path}.{k} is missing")),
                 }
             }
@@ -31,13 +46,16 @@ fn contains(reference: &Value, new: &Value, path: &str, skip: &[&str], diffs: &m
                 return;
             }
             for (i, (va, vb)) in a.iter().zip(b).enumerate() {
-                contains(va, vb, &format!("{path}[{i}]"), skip, diffs);
+                contains(va, vb, (&format!("{path}[{i}]"), skip, slack), diffs);
             }
         }
         (Value::Number(a), Value::Number(b))
             if a.as_f64().map(f64::to_bits) != b.as_f64().map(f64::to_bits) =>
         {
-            diffs.push(format!("{path}: {a}, now {b}"))
+            let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            if (x - y).abs() > slack || x.is_nan() != y.is_nan() {
+                diffs.push(format!("{path}: {a}, now {b}"))
+            }
         }
         (Value::Number(_), Value::Number(_)) => {}
         (a, b) if a != b => diffs.push(format!("{path}: {a}, now {b}")),
@@ -94,15 +112,33 @@ fn the_idealised_finger_gives_the_numbers_it_gave_before_real_fingers() {
         let reference: Value =
             serde_json::from_str(&std::fs::read_to_string(&golden).unwrap()).unwrap();
         let file = format!("scenarios/{name}.toml");
-        for (label, path) in [
-            ("as shipped", file.clone()),
-            ("with zero springs", with_explicit_defaults(&file, &dir)),
+        let as_shipped = static_json(&file);
+        let spelled_out = static_json(&with_explicit_defaults(&file, &dir));
+        for (what, reference, new, slack) in [
+            (
+                "zero springs against no springs",
+                &as_shipped,
+                &spelled_out,
+                0.0,
+            ),
+            (
+                "as shipped against the golden file",
+                &reference,
+                &as_shipped,
+                EVENT_SLACK,
+            ),
+            (
+                "zero springs against the golden file",
+                &reference,
+                &spelled_out,
+                EVENT_SLACK,
+            ),
         ] {
             let mut diffs = Vec::new();
-            contains(&reference, &static_json(&path), "", &["file"], &mut diffs);
+            contains(reference, new, ("", &["file"], slack), &mut diffs);
             assert!(
                 diffs.is_empty(),
-                "{name} {label}: {} values differ from {golden}:\n{}",
+                "{name}, {what} ({golden}): {} values differ by more than {slack}:\n{}",
                 diffs.len(),
                 diffs[..diffs.len().min(20)].join("\n")
             );

@@ -5,8 +5,10 @@
 //! F_c·e_v = 0 (Eq. 18), continued from the previous v, or on the palm when the fingers press it
 //! there. The disturbing force is F = −(F_c + N e_y)·e_u (Eq. 19 sign: positive means the fingers
 //! pull the object back), N the palm reaction. The curve is followed with adaptive steps that land
-//! on every sample point; contact changes are located by bisection to `event_tol_m`, and the end
-//! (no stable equilibrium with feasible fingers) by step halving to the same tolerance.
+//! on every sample point; contact changes are located to `event_tol_m` by a bracket search that
+//! places its probes where the feasibility margins extrapolate to zero
+//! ([`crate::math::locate_switch`]), and the end (no stable equilibrium with feasible fingers)
+//! by step halving to the same tolerance.
 
 mod share;
 mod summary;
@@ -19,7 +21,7 @@ pub use summary::{
 
 use super::grasp::Grasp;
 use super::{HandState, NoEquilibrium, StaticModel};
-use crate::math::{golden_max, interpolate, peak};
+use crate::math::{golden_max, interpolate, locate_switch, peak, Probe, Probed};
 use crate::model::{ContactEvent, Contacts, Scenario};
 use track::{same_contacts, PullLine, TrackError, Tracked};
 
@@ -181,7 +183,7 @@ impl HoldCurve {
 
 /// The force-displacement curve of the grasped object pulled along W = `angle_rad` (Eqs. 18-19).
 /// The stages: follow the stable equilibrium from the grasp in adaptive steps that land on every
-/// sample point, locating each contact change by bisection and the end by step halving; then the
+/// sample point, locating each contact change to `event_tol_m` and the end by step halving; then the
 /// sampled and refined peaks.
 pub fn hold_curve(
     model: &StaticModel,
@@ -228,6 +230,7 @@ impl<'a> Walk<'a> {
             v: 0.0,
             state: grasp.state,
             palm_n: grasp.palm_reaction_n,
+            dg_dv: f64::NAN,
         };
         Walk {
             line,
@@ -263,7 +266,10 @@ impl<'a> Walk<'a> {
         let h = target - self.u;
         let guess = self.cur.v + self.dvdu * h;
         let window = self.window(h, self.dvdu * h);
-        match self.line.track(target, guess, window, &self.cur.state) {
+        match self
+            .line
+            .track(target, guess, window, &self.cur.state, self.cur.dg_dv)
+        {
             Ok(new) if same_contacts(&new, &self.cur) => {
                 self.dvdu = (new.v - self.cur.v) / h;
                 self.moved(target, new, next_sample);
@@ -315,28 +321,33 @@ impl<'a> Walk<'a> {
         }
     }
 
-    /// A contact change lies in (u, target], where `new` has other contacts: bisect to
-    /// `event_tol_m` for the last u with the current contacts (lo) and the first without (hi).
+    /// A contact change lies in (u, target], where `new` has other contacts: shrink the bracket
+    /// to `event_tol_m` for the last u with the current contacts (lo) and the first without
+    /// (hi), each probe's side decided by its contacts, its place by the states' margins
+    /// ([`locate_switch`]).
     fn locate_event(&self, target: f64, new: Tracked) -> (f64, Tracked, f64, Tracked) {
-        let (mut lo, mut hi) = (self.u, target);
-        let (mut lo_t, mut hi_t) = (self.cur, new);
-        while hi - lo > self.opts.event_tol_m {
-            let mid = 0.5 * (lo + hi);
-            let guess = lo_t.v + self.dvdu * (mid - lo);
-            let window = self.window(mid - lo, self.dvdu * (mid - lo));
-            match self.line.track(mid, guess, window, &lo_t.state) {
-                Ok(t) if same_contacts(&t, &self.cur) => {
-                    lo = mid;
-                    lo_t = t;
-                }
-                Ok(t) => {
-                    hi = mid;
-                    hi_t = t;
-                }
-                Err(_) => hi = mid,
+        let line = self.line;
+        let before = Probed {
+            x: self.u,
+            value: self.cur,
+            s: Some(line.margin(&self.cur)),
+        };
+        let after = Probed {
+            x: target,
+            value: new,
+            s: Some(-line.margin(&new)),
+        };
+        let (lo, hi) = locate_switch(before, after, self.opts.event_tol_m, |mid, lo| {
+            let h = mid - lo.x;
+            let guess = lo.value.v + self.dvdu * h;
+            let window = self.window(h, self.dvdu * h);
+            match line.track(mid, guess, window, &lo.value.state, lo.value.dg_dv) {
+                Ok(t) if same_contacts(&t, &self.cur) => Probe::Before(t, line.margin(&t)),
+                Ok(t) => Probe::After(Some(t), Some(-line.margin(&t))),
+                Err(_) => Probe::After(None, None),
             }
-        }
-        (lo, lo_t, hi, hi_t)
+        });
+        (lo.x, lo.value, hi.x, hi.value)
     }
 
     /// Keep the located change: the event, and the state just before it as a curve point.
@@ -404,7 +415,7 @@ impl<'a> Walk<'a> {
         let f = |uu: f64| {
             let g = mid.v_m + (b.v_m - a.v_m) / (b.u_m - a.u_m) * (uu - mid.u_m);
             self.line
-                .track(uu, g, window, &mid.state)
+                .track(uu, g, window, &mid.state, f64::NAN)
                 .ok()
                 .map(|t| self.line.point(uu, &t, PointKind::Sample).force_n)
         };

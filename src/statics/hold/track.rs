@@ -3,6 +3,7 @@
 
 use super::{HoldPoint, PointKind};
 use crate::math::{brent, Vec2};
+use crate::model::Side;
 use crate::statics::finger::Policy;
 use crate::statics::grasp::Grasp;
 use crate::statics::{HandState, NoEquilibrium, StaticModel};
@@ -27,6 +28,9 @@ pub(super) struct Tracked {
     pub(super) v: f64,
     pub(super) state: HandState,
     pub(super) palm_n: f64,
+    /// dg/dv at the root, from the secant that found it (NaN when not known): the next track
+    /// nearby starts with a Newton step on it.
+    pub(super) dg_dv: f64,
 }
 
 impl<'a> PullLine<'a> {
@@ -84,17 +88,20 @@ impl<'a> PullLine<'a> {
             v,
             state,
             palm_n: n,
+            dg_dv: f64::NAN,
         })
     }
 
     /// The stable equilibrium across the pull direction at displacement u, searched from
-    /// `v_guess` no further than `window`.
+    /// `v_guess` no further than `window`; `slope_hint` is dg/dv near there, if known (NaN if
+    /// not).
     pub(super) fn track(
         &self,
         u: f64,
         v_guess: f64,
         window: f64,
         hint: &HandState,
+        slope_hint: f64,
     ) -> Result<Tracked, TrackError> {
         let (vmin, vmax) = self.v_domain(u);
         if vmin > vmax {
@@ -111,9 +118,10 @@ impl<'a> PullLine<'a> {
                 v: v0,
                 state: s0,
                 palm_n: 0.0,
+                dg_dv: slope_hint,
             });
         }
-        if let Some(t) = self.secant(u, v0, g0, &s0, v_guess, window, (vmin, vmax)) {
+        if let Some(t) = self.secant(u, (v0, g0, &s0), slope_hint, v_guess, window, (vmin, vmax)) {
             return Ok(t);
         }
         let dir = if g0 > 0.0 { 1.0 } else { -1.0 };
@@ -142,6 +150,7 @@ impl<'a> PullLine<'a> {
                     v: root,
                     state: s,
                     palm_n: 0.0,
+                    dg_dv: f64::NAN,
                 });
             }
             if at_bound {
@@ -157,15 +166,15 @@ impl<'a> PullLine<'a> {
         }
     }
 
-    /// Fast path of [`Self::track`]: secant iterations from the predicted v. Accepted only when
-    /// they converge inside the window and the domain onto a root where g decreases (stable).
-    #[allow(clippy::too_many_arguments)]
+    /// Fast path of [`Self::track`]: secant iterations from the predicted v, the first step a
+    /// Newton step on `slope_hint` when it is a stable slope, else a small finite difference.
+    /// Accepted only when they converge inside the window and the domain onto a root where g
+    /// decreases (stable).
     fn secant(
         &self,
         u: f64,
-        v0: f64,
-        g0: f64,
-        s0: &HandState,
+        (v0, g0, s0): (f64, f64, &HandState),
+        slope_hint: f64,
         v_guess: f64,
         window: f64,
         (vmin, vmax): (f64, f64),
@@ -173,7 +182,16 @@ impl<'a> PullLine<'a> {
         let length = self.model.hand().finger_length_m();
         let tiny = 1e-12 * self.fscale;
         let (mut va, mut ga) = (v0, g0);
-        let mut vb = v0 + 1e-6 * length * if g0 > 0.0 { 1.0 } else { -1.0 };
+        let fd = v0 + 1e-6 * length * if g0 > 0.0 { 1.0 } else { -1.0 };
+        let newton = v0 - g0 / slope_hint;
+        let mut vb = if slope_hint < 0.0
+            && (newton - v0).abs() > 1e-12 * length
+            && (newton - v_guess).abs() <= window
+        {
+            newton
+        } else {
+            fd
+        };
         if vb < vmin || vb > vmax {
             return None;
         }
@@ -188,6 +206,7 @@ impl<'a> PullLine<'a> {
                     v: vb,
                     state: sb,
                     palm_n: 0.0,
+                    dg_dv: slope,
                 });
             }
             let vc = vb - gb / slope;
@@ -210,10 +229,27 @@ impl<'a> PullLine<'a> {
                     v: vb,
                     state: sb,
                     palm_n: 0.0,
+                    dg_dv: slope,
                 });
             }
         }
         None
+    }
+
+    /// How far a tracked state is from changing its contacts, as a relative margin: the least
+    /// of both fingers' feasibility margins ([`crate::statics::FingerSolver::margin`]) and the
+    /// palm's (the reaction on it, or the object's height above it). Non-negative for every
+    /// state the tracker returns (to the feasibility tolerance), and zero where a contact is
+    /// about to change: the indicator that places [`crate::math::locate_switch`]'s probes.
+    pub(super) fn margin(&self, t: &Tracked) -> f64 {
+        let right = self.model.finger_on(Side::Right).margin(&t.state.right);
+        let left = self.model.finger_on(Side::Left).margin(&t.state.left);
+        let palm = if t.palm_n > 0.0 {
+            t.palm_n / self.fscale
+        } else {
+            (t.state.position.y - self.palm) / self.model.hand().finger_length_m()
+        };
+        right.min(left).min(palm)
     }
 
     /// The curve point of a tracked state: the disturbing force F = −(F_c + N e_y)·e_u (Eq. 19),
