@@ -10,8 +10,11 @@ use super::{HandState, StaticModel};
 use crate::model::Scenario;
 use crate::progress::{silent, SharedProgress};
 
-/// How precisely the weakest direction is refined between its grid neighbours (rad).
-pub const WEAKEST_ANGLE_TOL_RAD: f64 = 1e-4 * std::f64::consts::PI / 180.0;
+/// How precisely the weakest direction is refined between its grid neighbours (rad): 0.001°.
+/// At a smooth minimum F_h misses the least value by ½ F_h'' δ², about 3e-8 N for the paper
+/// hands' curvature (≈ 0.05 N/deg²) at δ = 0.001°: below the curves' own precision (events to
+/// 1e-9 m move F_h by up to ~4e-7 N), so a finer angle would refine only noise.
+pub const WEAKEST_ANGLE_TOL_RAD: f64 = 1e-3 * std::f64::consts::PI / 180.0;
 
 /// What to compute besides the grasp.
 #[derive(Clone, Debug)]
