@@ -18,9 +18,14 @@ pub struct SweepArgs {
     /// takes K from SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX (0-based: K = index + 1).
     #[arg(long, value_name = "K/N")]
     shard: Option<String>,
-    /// Skip the part if it is finished already (it exists under its final name).
+    /// Skip the part if it is finished already (it exists under its final name); inside a part an
+    /// earlier run left unfinished, take the chunks it finished from its checkpoints.
     #[arg(long)]
     resume: bool,
+    /// Designs evaluated at a time: one row group of the part, one checkpoint for --resume.
+    #[arg(long, value_name = "N", default_value_t = handrig::sweep::run::CHUNK,
+          value_parser = clap::value_parser!(u64).range(1..))]
+    chunk_designs: u64,
     /// Print a JSON summary instead of the text one.
     #[arg(long)]
     json: bool,
@@ -74,6 +79,7 @@ pub fn run(a: &SweepArgs, progress: SharedProgress) -> Result<ExitCode> {
         out_dir: out.clone(),
         shard,
         resume: a.resume,
+        chunk: a.chunk_designs,
         csv: a.csv,
         progress,
     };
@@ -87,6 +93,12 @@ pub fn run(a: &SweepArgs, progress: SharedProgress) -> Result<ExitCode> {
             summary.parquet.display()
         );
     } else {
+        if summary.resumed_designs > 0 {
+            eprintln!(
+                "resumed: {} of {} designs from the checkpoints of an interrupted run",
+                summary.resumed_designs, summary.designs
+            );
+        }
         let status: Vec<String> = summary
             .status
             .iter()

@@ -50,9 +50,11 @@
 //! | [`evaluate`] | one design's numbers and status |
 //! | `output` | the Parquet and CSV parts, streamed, an input column of its key's type |
 //! | [`run`] | shards, resume, progress |
+//! | `checkpoint` | the finished chunks of a part being written, for resuming inside it |
 //! | [`table`] | the parts read back as one table (text and boolean columns carried); rows written out |
 //! | [`pareto`] | the Pareto front over Q_grasp, Q_hold and secondary objectives |
 
+mod checkpoint;
 mod designs;
 pub mod evaluate;
 pub mod file;

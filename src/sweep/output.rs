@@ -11,6 +11,7 @@ use parquet::basic::Compression;
 use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -75,7 +76,8 @@ fn input_type(kind: Kind) -> DataType {
     }
 }
 
-fn schema(sweep: &Sweep) -> Arc<Schema> {
+/// The Arrow schema of a sweep's parts.
+pub(super) fn schema(sweep: &Sweep) -> Arc<Schema> {
     let cols = columns(sweep);
     let kinds = sweep.input_kinds();
     let fields: Vec<Field> = cols
@@ -186,6 +188,15 @@ fn batch(
     RecordBatch::try_new(schema.clone(), cols).expect("the columns match the schema")
 }
 
+/// CSV records as text, in the csv crate's default dialect.
+fn csv_text(records: impl IntoIterator<Item = Vec<String>>) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.write_record(r)?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}
+
 /// One CSV record of a result: empty fields for missing numbers.
 fn csv_record(r: &DesignResult, layout: Layout) -> Vec<String> {
     let num = |x: Option<f64>| x.map_or(String::new(), |x| format!("{x:?}"));
@@ -205,17 +216,25 @@ fn temporary(path: &Path) -> PathBuf {
     path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
 }
 
-fn output_error(path: &Path, e: impl std::fmt::Display) -> SweepError {
+pub(super) fn output_error(path: &Path, e: impl std::fmt::Display) -> SweepError {
     SweepError::Output {
         path: path.display().to_string(),
         message: e.to_string(),
     }
 }
 
+/// A chunk of a part, encoded: its record batch (one row group) and its CSV rows.
+pub(super) struct Chunk {
+    /// The rows, one row group of the part.
+    pub(super) batch: RecordBatch,
+    /// The CSV rows (when the part has CSV), as text.
+    pub(super) csv: Option<Vec<u8>>,
+}
+
 /// A part being written.
 pub(super) struct PartWriter {
     parquet: ArrowWriter<File>,
-    csv: Option<csv::Writer<File>>,
+    csv: Option<BufWriter<File>>,
     schema: Arc<Schema>,
     layout: Layout,
     kinds: Vec<Kind>,
@@ -256,9 +275,9 @@ impl PartWriter {
         let csv = match csv {
             Some(c) => {
                 let tmp = temporary(c);
-                let mut w = csv::Writer::from_path(&tmp).map_err(|e| output_error(&tmp, e))?;
-                w.write_record(columns(sweep))
-                    .map_err(|e| output_error(&tmp, e))?;
+                let mut w = BufWriter::new(File::create(&tmp).map_err(|e| output_error(&tmp, e))?);
+                let header = csv_text([columns(sweep)]).map_err(|e| output_error(&tmp, e))?;
+                w.write_all(&header).map_err(|e| output_error(&tmp, e))?;
                 files.push((tmp, c.to_path_buf()));
                 Some(w)
             }
@@ -274,21 +293,32 @@ impl PartWriter {
         })
     }
 
-    /// Write a chunk of results as one row group (and CSV rows).
-    pub(super) fn write(&mut self, rows: &[DesignResult]) -> Result<(), SweepError> {
-        if rows.is_empty() {
+    /// A chunk of results encoded as the part writes them.
+    pub(super) fn encode(&self, rows: &[DesignResult]) -> Result<Chunk, SweepError> {
+        let batch = batch(&self.schema, rows, self.layout, &self.kinds);
+        let csv = match &self.csv {
+            Some(_) => Some(
+                csv_text(rows.iter().map(|r| csv_record(r, self.layout)))
+                    .map_err(|e| output_error(&self.files[1].0, e))?,
+            ),
+            None => None,
+        };
+        Ok(Chunk { batch, csv })
+    }
+
+    /// Write a chunk as one row group (and its CSV rows).
+    pub(super) fn write(&mut self, chunk: &Chunk) -> Result<(), SweepError> {
+        if chunk.batch.num_rows() == 0 {
             return Ok(());
         }
         let tmp = &self.files[0].0;
-        let b = batch(&self.schema, rows, self.layout, &self.kinds);
-        self.parquet.write(&b).map_err(|e| output_error(tmp, e))?;
+        self.parquet
+            .write(&chunk.batch)
+            .map_err(|e| output_error(tmp, e))?;
         self.parquet.flush().map_err(|e| output_error(tmp, e))?;
-        if let Some(w) = &mut self.csv {
+        if let (Some(w), Some(text)) = (&mut self.csv, &chunk.csv) {
             let tmp = &self.files[1].0;
-            for r in rows {
-                w.write_record(csv_record(r, self.layout))
-                    .map_err(|e| output_error(tmp, e))?;
-            }
+            w.write_all(text).map_err(|e| output_error(tmp, e))?;
         }
         Ok(())
     }

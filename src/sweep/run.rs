@@ -1,8 +1,10 @@
 //! Running a sweep: the shard's designs in chunks, each chunk evaluated in parallel (rayon) and
 //! written in design order as one row group, so memory stays flat and the output is
-//! deterministic; finished parts skipped on resume.
+//! deterministic; each finished chunk also kept as a checkpoint until the part is complete.
+//! Resuming skips finished parts and, inside an interrupted part, its finished chunks.
 
-use super::output::{part_sha256, PartWriter};
+use super::checkpoint::{statuses, Checkpoints};
+use super::output::{part_sha256, schema, PartWriter};
 use super::{Status, Sweep, SweepError};
 use crate::progress::{silent, SharedProgress};
 use rayon::prelude::*;
@@ -10,7 +12,8 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::time::Instant;
 
-/// Designs evaluated (and written as one row group) at a time.
+/// Designs evaluated (and written as one row group, and kept as one checkpoint) at a time, by
+/// default.
 pub const CHUNK: u64 = 1024;
 
 /// A deterministic 1/N of the designs: those with `design_id % count == index - 1`.
@@ -95,8 +98,11 @@ pub struct RunRequest {
     pub out_dir: PathBuf,
     /// Which designs.
     pub shard: Shard,
-    /// Skip the part when it is finished already (it has its final name).
+    /// Skip the part when it is finished already (it has its final name), and inside an
+    /// interrupted part the chunks it finished.
     pub resume: bool,
+    /// Designs per chunk (row group and checkpoint), at least 1.
+    pub chunk: u64,
     /// Write CSV besides the Parquet.
     pub csv: bool,
     /// Where the designs done are counted.
@@ -110,6 +116,7 @@ impl RunRequest {
             out_dir,
             shard: Shard::default(),
             resume: false,
+            chunk: CHUNK,
             csv: false,
             progress: silent(),
         }
@@ -125,6 +132,8 @@ pub struct RunSummary {
     pub csv: Option<PathBuf>,
     /// The part was finished already and skipped (`--resume`).
     pub skipped: bool,
+    /// Designs taken from the checkpoints of an interrupted run (`--resume`), not evaluated.
+    pub resumed_designs: u64,
     /// The sweep's designs.
     pub designs_total: u64,
     /// The designs of this part.
@@ -147,6 +156,7 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
         parquet: parquet.clone(),
         csv: csv.clone(),
         skipped: false,
+        resumed_designs: 0,
         designs_total: total,
         designs: req.shard.len(total),
         status: BTreeMap::new(),
@@ -179,31 +189,51 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
         ),
         ("handrig.designs_total".to_string(), total.to_string()),
     ];
+    // The checkpoints first: opening them clears what an interrupted run left half-written.
+    let checkpoints = Checkpoints::open(
+        &req.out_dir,
+        &stem,
+        sweep,
+        schema(sweep),
+        (req.resume, csv.is_some()),
+    )?;
     let mut writer = PartWriter::create(sweep, &parquet, csv.as_deref(), metadata)?;
     let start = Instant::now();
     let task = req.progress.start_items("designs", summary.designs);
+    let step = req.chunk.max(1);
     let mut j = 0;
     while j < summary.designs {
-        let end = (j + CHUNK).min(summary.designs);
-        let rows: Vec<_> = (j..end)
-            .into_par_iter()
-            .map(|i| {
-                let r = sweep.evaluate(req.shard.design_id(i));
-                task.inc(1);
-                r
-            })
-            .collect();
-        for r in &rows {
-            *summary
-                .status
-                .entry(r.status.as_str().to_string())
-                .or_default() += 1;
+        let end = (j + step).min(summary.designs);
+        let ids = (req.shard.design_id(j), req.shard.design_id(end - 1));
+        let chunk = match checkpoints.load(j, end - j, ids)? {
+            Some(chunk) => {
+                summary.resumed_designs += end - j;
+                task.inc(end - j);
+                chunk
+            }
+            None => {
+                let rows: Vec<_> = (j..end)
+                    .into_par_iter()
+                    .map(|i| {
+                        let r = sweep.evaluate(req.shard.design_id(i));
+                        task.inc(1);
+                        r
+                    })
+                    .collect();
+                let chunk = writer.encode(&rows)?;
+                checkpoints.save(j, end - j, &chunk)?;
+                chunk
+            }
+        };
+        for s in statuses(&chunk.batch) {
+            *summary.status.entry(s).or_default() += 1;
         }
-        writer.write(&rows)?;
+        writer.write(&chunk)?;
         j = end;
     }
     task.finish();
     writer.finish()?;
+    checkpoints.remove()?;
     summary.seconds = start.elapsed().as_secs_f64();
     summary.designs_per_s = summary.designs as f64 / summary.seconds.max(1e-9);
     Ok(summary)
