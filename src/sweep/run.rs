@@ -9,7 +9,7 @@ use super::{Status, Sweep, SweepError};
 use crate::progress::{silent, SharedProgress};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Designs evaluated (and written as one row group, and kept as one checkpoint) at a time, by
@@ -163,14 +163,7 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
         seconds: 0.0,
         designs_per_s: 0.0,
     };
-    let csv_done = csv.as_ref().is_none_or(|c| c.exists());
-    if req.resume && parquet.exists() && csv_done {
-        if part_sha256(&parquet)?.as_deref() != Some(sweep.sha256.as_str()) {
-            return Err(SweepError::Output {
-                path: parquet.display().to_string(),
-                message: format!("--resume: this part was written by another sweep file than {} (sha256 {}); move it away or run without --resume", sweep.file, sweep.sha256),
-            });
-        }
+    if req.resume && finished(sweep, &parquet, csv.as_deref())? {
         summary.skipped = true;
         return Ok(summary);
     }
@@ -178,17 +171,8 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
         path: req.out_dir.display().to_string(),
         message: e.to_string(),
     })?;
-    let metadata = vec![
-        (
-            "handrig.shard".to_string(),
-            format!("{}/{}", req.shard.index, req.shard.count),
-        ),
-        (
-            "handrig.shard_rule".to_string(),
-            "design_id % N == K - 1".to_string(),
-        ),
-        ("handrig.designs_total".to_string(), total.to_string()),
-    ];
+    let metadata = part_metadata(req.shard, total);
+    let shard_id = |j: u64| req.shard.design_id(j);
     // The checkpoints first: opening them clears what an interrupted run left half-written.
     let checkpoints = Checkpoints::open(
         &req.out_dir,
@@ -204,8 +188,7 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
     let mut j = 0;
     while j < summary.designs {
         let end = (j + step).min(summary.designs);
-        let ids = (req.shard.design_id(j), req.shard.design_id(end - 1));
-        let chunk = match checkpoints.load(j, end - j, ids)? {
+        let chunk = match checkpoints.load(j, end - j, (shard_id(j), shard_id(end - 1)))? {
             Some(chunk) => {
                 summary.resumed_designs += end - j;
                 task.inc(end - j);
@@ -215,7 +198,7 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
                 let rows: Vec<_> = (j..end)
                     .into_par_iter()
                     .map(|i| {
-                        let r = sweep.evaluate(req.shard.design_id(i));
+                        let r = sweep.evaluate(shard_id(i));
                         task.inc(1);
                         r
                     })
@@ -237,6 +220,36 @@ pub fn run_sweep(sweep: &Sweep, req: &RunRequest) -> Result<RunSummary, SweepErr
     summary.seconds = start.elapsed().as_secs_f64();
     summary.designs_per_s = summary.designs as f64 / summary.seconds.max(1e-9);
     Ok(summary)
+}
+
+/// Whether the part (and its CSV, when asked for) is finished already: an error when it is
+/// another sweep file's.
+fn finished(sweep: &Sweep, parquet: &Path, csv: Option<&Path>) -> Result<bool, SweepError> {
+    if !parquet.exists() || csv.is_some_and(|c| !c.exists()) {
+        return Ok(false);
+    }
+    if part_sha256(parquet)?.as_deref() != Some(sweep.sha256.as_str()) {
+        return Err(SweepError::Output {
+            path: parquet.display().to_string(),
+            message: format!("--resume: this part was written by another sweep file than {} (sha256 {}); move it away or run without --resume", sweep.file, sweep.sha256),
+        });
+    }
+    Ok(true)
+}
+
+/// The part's own metadata besides the sweep's: its shard and the rule that chose its designs.
+fn part_metadata(shard: Shard, total: u64) -> Vec<(String, String)> {
+    vec![
+        (
+            "handrig.shard".to_string(),
+            format!("{}/{}", shard.index, shard.count),
+        ),
+        (
+            "handrig.shard_rule".to_string(),
+            "design_id % N == K - 1".to_string(),
+        ),
+        ("handrig.designs_total".to_string(), total.to_string()),
+    ]
 }
 
 /// The count of a status in a summary.
