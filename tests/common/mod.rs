@@ -28,9 +28,25 @@ pub fn handrig_ok(args: &[&str]) -> (bool, String, String) {
     (code == 0, out, err)
 }
 
-/// An empty folder of this test process, `handrig-<tag>-<pid>` in the temporary folder.
+/// An empty folder of this test process, `handrig-<tag>-<pid>` in the temporary folder. The
+/// folders of the same tag that earlier test processes left (their pid no longer running) are
+/// removed first, so that runs do not pile up recordings in the temporary folder: the last run's
+/// stay for a look after a failure.
 pub fn fresh_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("handrig-{tag}-{}", std::process::id()));
+    let tmp = std::env::temp_dir();
+    let prefix = format!("handrig-{tag}-");
+    if Path::new("/proc/self").exists() {
+        for entry in std::fs::read_dir(&tmp).into_iter().flatten().flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            let pid = name
+                .strip_prefix(&prefix)
+                .and_then(|p| p.parse::<u32>().ok());
+            if pid.is_some_and(|p| !Path::new(&format!("/proc/{p}")).exists()) {
+                let _ = std::fs::remove_dir_all(entry.path());
+            }
+        }
+    }
+    let d = tmp.join(format!("{prefix}{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("a temporary folder");
     d
