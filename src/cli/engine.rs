@@ -30,6 +30,10 @@ pub struct GraspRangeArgs {
     /// straight and open, or both (open fingers again where the static pose does not hold).
     #[arg(long, value_enum, default_value = "both")]
     start: Start,
+    /// Let the two fingers collide with each other, as the pulls do. Without it (the default)
+    /// they pass each other, as in the static model, which has no finger-finger contact.
+    #[arg(long)]
+    finger_collisions: bool,
 }
 
 pub fn grasp_range(a: &GraspRangeArgs) -> Result<ExitCode> {
@@ -37,6 +41,7 @@ pub fn grasp_range(a: &GraspRangeArgs) -> Result<ExitCode> {
     if let Some(m) = a.contact_model {
         scn.rig.contact_model = m;
     }
+    scn.rig.finger_collisions = a.finger_collisions;
     let range = match (a.from_mm, a.to_mm) {
         (None, None) => None,
         (from, to) => {

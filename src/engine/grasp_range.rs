@@ -37,6 +37,11 @@ pub const GRASP_MAX_TIME_S: f64 = 10.0;
 /// be as calm as the pull's start (a slow drift along the frictionless palm is still a hold; the
 /// nudge then judges it).
 pub const SETTLE_SPEED_M_PER_S: f64 = 2e-4;
+/// The grasp stage judges the object calm by its net displacement over this window (s), not by
+/// rapier's velocity: an object wedged between the palm and the fingers jitters by micrometres
+/// at mm/s while it stays where it is (measured at r = 30 mm: rapier's speed 0.4-5 mm/s for
+/// seconds, X within 3 µm).
+pub const SETTLE_WINDOW_S: f64 = 0.5;
 /// A stable grasp returns the object this close to where it settled (m).
 pub const RETURN_TOLERANCE_M: f64 = 0.5e-3;
 
@@ -246,6 +251,7 @@ fn trial(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
     let spec = RigSpec {
         grasp_max_time_s: s.rig.grasp_max_time_s.max(GRASP_MAX_TIME_S),
         settle_speed_m_per_s: s.rig.settle_speed_m_per_s.max(SETTLE_SPEED_M_PER_S),
+        settle_window_s: Some(SETTLE_WINDOW_S),
         ..s.rig.clone()
     };
     let mut rig = match settle_grasp(&setup, &spec, closed_start) {

@@ -166,6 +166,15 @@ pub struct RigSpec {
     pub max_speed_m_per_s: f64,
     /// Blow-up detection: penetration bound (m).
     pub max_penetration_m: f64,
+    /// Whether the two fingers' phalanges collide with each other, as in a planar hand whose
+    /// fingers share one plane (the default). The static model has no finger-finger contact;
+    /// `handrig grasp-range` measures without it, so that the two compare.
+    pub finger_collisions: bool,
+    /// How the grasp stage judges the object calm: by rapier's velocity of the object (`None`,
+    /// the pull's rule), or by its net displacement over this window (s), which does not count
+    /// the micrometre jitter of an object wedged between palm and fingers (rapier's velocity of
+    /// it is the residual of an unconverged closed chain, mm/s while it stands still).
+    pub settle_window_s: Option<f64>,
 }
 
 impl Default for RigSpec {
@@ -202,6 +211,8 @@ impl Default for RigSpec {
             snap_dv_du: 10.0,
             max_speed_m_per_s: 50.0,
             max_penetration_m: 2e-3,
+            finger_collisions: true,
+            settle_window_s: None,
         }
     }
 }

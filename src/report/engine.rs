@@ -6,8 +6,9 @@ use crate::statics::RadiusSearch;
 use serde_json::{json, Value};
 use std::fmt::Write as _;
 
+/// Metres as millimetres, without the binary noise of a grid value (12.000000000000004 mm).
 fn mm_opt(x: Option<f64>) -> Option<f64> {
-    x.map(|v| v * 1e3)
+    x.map(|v| crate::math::tidy(v * 1e3))
 }
 
 fn static_json(s: &RadiusSearch) -> Value {

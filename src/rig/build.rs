@@ -196,7 +196,12 @@ impl<'a> Builder<'a> {
                     .friction_combine_rule(rule)
                     .collision_groups(groups(
                         (1 << k) | FINGER_BITS[f],
-                        (if self.rolling { 1 << k } else { OBJECT_BIT }) | FINGER_BITS[1 - f],
+                        (if self.rolling { 1 << k } else { OBJECT_BIT })
+                            | if self.spec.finger_collisions {
+                                FINGER_BITS[1 - f]
+                            } else {
+                                0
+                            },
                     )),
             );
             let (lo, hi) = (joint.min_rad as f32, joint.max_rad as f32);

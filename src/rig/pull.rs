@@ -417,7 +417,8 @@ impl<'a> Run<'a> {
                 .max(spec.grasp_min_phalanx_damping_per_s),
         );
         let mut calm = 0.0;
-        let mut before = self.rig.object_position();
+        // Where the object was (the last step, or the window's start) and its speed since.
+        let mut before = (self.rig.object_position(), f64::INFINITY);
         loop {
             self.step();
             let (contacts, _) = self.rig.contacts();
@@ -459,13 +460,26 @@ impl<'a> Run<'a> {
     /// and scales with the load cell's stiffness: the spring's motor constraint).
     /// The f32 position resolves 7.5e-9 m at the grasp (74 mm), 2.1e-6 m/s over a 3.5 ms step,
     /// five times below the default bound; an oscillating or creeping object still moves more.
-    fn settle_speed(&self, before: &mut Vec2) -> f64 {
+    ///
+    /// With [`RigSpec::settle_window_s`] the speed is the net displacement over that window
+    /// instead, read at the window's ends and held in between (`before` is where the window
+    /// started).
+    fn settle_speed(&self, before: &mut (Vec2, f64)) -> f64 {
+        if let Some(window) = self.spec.settle_window_s {
+            let steps = ((window / self.dt).round() as u64).max(1);
+            if self.steps.is_multiple_of(steps) {
+                let now = self.rig.object_position();
+                before.1 = (now - before.0).norm() / (steps as f64 * self.dt);
+                before.0 = now;
+            }
+            return before.1;
+        }
         if !self.spec.one_finger() {
             return self.rig.object_speed();
         }
         let now = self.rig.object_position();
-        let speed = (now - *before).norm() / self.dt;
-        *before = now;
+        let speed = (now - before.0).norm() / self.dt;
+        before.0 = now;
         speed
     }
 
