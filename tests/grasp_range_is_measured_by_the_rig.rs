@@ -1,7 +1,7 @@
-//! `handrig grasp-range`: the rig's own ability to grasp. With its fingers passing each other (as
-//! in the static model, which has no finger-finger contact), the rolling-disc rig holds the
-//! static model's radii from its r_min to its r_max within the paper's 1 mm grid; frictionless,
-//! its largest held radius is the static r_max within it; the JSON carries both sides.
+//! `handrig grasp-range`: the rig's own ability to grasp. With its fingers passing each other and
+//! its fingertips stopping at the palm's mid-plane (as in the static model: no finger-finger
+//! contact, Eq. 15), the frictionless rig holds the static model's radii from its r_min to its
+//! r_max within the paper's 1 mm grid, and nothing beyond; the JSON carries both sides.
 
 use handrig::engine::{rig_grasp_range, Start, Verdict};
 use handrig::{ContactModel, Scenario};
@@ -53,8 +53,9 @@ fn grasp_range_json_has_the_rig_beside_the_static_model() {
 }
 
 #[test]
-fn rolling_discs_the_rig_holds_the_static_range_from_r_min_to_r_max() {
+fn frictionless_the_rig_holds_the_static_range_from_r_min_to_r_max() {
     let mut s = Scenario::builtin_default();
+    s.rig.contact_model = ContactModel::Frictionless;
     s.rig.finger_collisions = false;
     let out = rig_grasp_range(&s, None, Start::StaticPose);
     let (st_min, st_max) = (

@@ -231,6 +231,18 @@ pub fn trial_from(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
 }
 
 /// One radius from the static pose or open fingers: settle, touch, nudge.
+/// The rig of a trial: the scenario's, with the grasp stage's longer time, looser calm (judged
+/// by displacement) and the fingertips stopping at the palm (Eq. 15).
+fn trial_spec(rig: &RigSpec) -> RigSpec {
+    RigSpec {
+        grasp_max_time_s: rig.grasp_max_time_s.max(GRASP_MAX_TIME_S),
+        settle_speed_m_per_s: rig.settle_speed_m_per_s.max(SETTLE_SPEED_M_PER_S),
+        settle_window_s: Some(SETTLE_WINDOW_S),
+        fingertip_floor: true,
+        ..rig.clone()
+    }
+}
+
 fn trial(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
     let closed_start = start == Start::StaticPose;
     let mut out = RadiusTrial {
@@ -248,12 +260,7 @@ fn trial(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
         &s.pull,
         std::f64::consts::FRAC_PI_2,
     );
-    let spec = RigSpec {
-        grasp_max_time_s: s.rig.grasp_max_time_s.max(GRASP_MAX_TIME_S),
-        settle_speed_m_per_s: s.rig.settle_speed_m_per_s.max(SETTLE_SPEED_M_PER_S),
-        settle_window_s: Some(SETTLE_WINDOW_S),
-        ..s.rig.clone()
-    };
+    let spec = trial_spec(&s.rig);
     let mut rig = match settle_grasp(&setup, &spec, closed_start) {
         Ok((rig, _)) => rig,
         // Calm but untouched: the fingers closed past it or pushed it away.

@@ -170,6 +170,11 @@ pub struct RigSpec {
     /// fingers share one plane (the default). The static model has no finger-finger contact;
     /// `handrig grasp-range` measures without it, so that the two compare.
     pub finger_collisions: bool,
+    /// Whether the fingertips stop at y = 0, the palm's mid-plane and the joints' height: the
+    /// static model's Eq. 15 (the centre-line fingertip above y = 0). Off by default (the
+    /// phalanges touch only the object and pass into the palm); `handrig grasp-range` turns it on,
+    /// so that the two compare on small objects, where the fingertips reach down to the palm.
+    pub fingertip_floor: bool,
     /// How the grasp stage judges the object calm: by rapier's velocity of the object (`None`,
     /// the pull's rule), or by its net displacement over this window (s), which does not count
     /// the micrometre jitter of an object wedged between palm and fingers (rapier's velocity of
@@ -212,6 +217,7 @@ impl Default for RigSpec {
             max_speed_m_per_s: 50.0,
             max_penetration_m: 2e-3,
             finger_collisions: true,
+            fingertip_floor: false,
             settle_window_s: None,
         }
     }

@@ -18,6 +18,11 @@ pub const MAX_RIG_PHALANGES: usize = 14;
 const FINGER_BITS: [u32; 2] = [1 << 28, 1 << 29];
 const OBJECT_BIT: u32 = 1 << 30;
 const PALM_BIT: u32 = 1 << 31;
+/// The fingertips' points and the floor they stop at ([`RigSpec::fingertip_floor`]).
+const TIP_BIT: u32 = 1 << 26;
+const FLOOR_BIT: u32 = 1 << 27;
+/// The radius of a fingertip's point (m): small against the phalanges, large against f32.
+const TIP_RADIUS_M: f32 = 1e-4;
 
 fn v2(v: Vector) -> Vec2 {
     Vec2::new(v.x as f64, v.y as f64)
@@ -152,6 +157,36 @@ impl<'a> Builder<'a> {
             Some(palm),
         );
         (palm, collider)
+    }
+
+    /// Eq. 15 in the rig: a point (a ball of [`TIP_RADIUS_M`], massless, frictionless) on each
+    /// distal phalanx's centre line at its tip, and a floor whose top is y = 0, reaching a finger
+    /// length beyond the joints, that only those points touch.
+    fn fingertip_floor(&mut self, palm: RigidBodyHandle, phalanges: &[Vec<RigidBodyHandle>]) {
+        let reach = (self.hand.half_palm_width_m + self.hand.finger_length_m()) as f32;
+        let depth = self.hand.finger_length_m() as f32;
+        self.world.insert_collider(
+            ColliderBuilder::cuboid(reach, depth)
+                .translation(Vector::new(0.0, -depth - TIP_RADIUS_M))
+                .friction(0.0)
+                .collision_groups(groups(FLOOR_BIT, TIP_BIT)),
+            Some(palm),
+        );
+        for (f, finger) in phalanges.iter().enumerate() {
+            let Some(&distal) = finger.last() else {
+                continue;
+            };
+            let s = if f == Side::Right.index() { 1.0 } else { -1.0 };
+            let l = self.hand.phalanx_lengths_m[self.n - 1] as f32;
+            self.world.insert_collider(
+                ColliderBuilder::ball(TIP_RADIUS_M)
+                    .translation(Vector::new(s * l, 0.0))
+                    .density(0.0)
+                    .friction(0.0)
+                    .collision_groups(groups(TIP_BIT, FLOOR_BIT)),
+                Some(distal),
+            );
+        }
     }
 
     /// One finger on the palm: N phalanges on revolute joints with their limits, posed by the
@@ -317,6 +352,9 @@ impl RigWorld {
             }
         }
         let (object, object_colliders, discs) = b.object(object_start, radius_m);
+        if spec.fingertip_floor {
+            b.fingertip_floor(palm, &phalanges);
+        }
         RigWorld {
             world: b.world,
             n: b.n,
