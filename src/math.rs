@@ -160,7 +160,7 @@ pub fn locate_switch<T: Copy>(
                 after = Probed {
                     x,
                     value: value.unwrap_or(after.value),
-                    s: if value.is_some() { s } else { None },
+                    s: value.and(s),
                 };
                 last_before = Some(false);
             }

@@ -230,7 +230,6 @@ pub fn trial_from(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
     }
 }
 
-/// One radius from the static pose or open fingers: settle, touch, nudge.
 /// The rig of a trial: the scenario's, with the grasp stage's longer time, looser calm (judged
 /// by displacement) and the fingertips stopping at the palm (Eq. 15).
 fn trial_spec(rig: &RigSpec) -> RigSpec {
@@ -243,6 +242,7 @@ fn trial_spec(rig: &RigSpec) -> RigSpec {
     }
 }
 
+/// One radius from the static pose or open fingers: settle, touch, nudge.
 fn trial(s: &Scenario, radius_m: f64, start: Start) -> RadiusTrial {
     let closed_start = start == Start::StaticPose;
     let mut out = RadiusTrial {

@@ -172,15 +172,14 @@ impl<'a> Builder<'a> {
                 .collision_groups(groups(FLOOR_BIT, TIP_BIT)),
             Some(palm),
         );
-        for (f, finger) in phalanges.iter().enumerate() {
-            let Some(&distal) = finger.last() else {
+        let l = self.hand.phalanx_lengths_m[self.n - 1] as f32;
+        for side in Side::BOTH {
+            let Some(&distal) = phalanges[side.index()].last() else {
                 continue;
             };
-            let s = if f == Side::Right.index() { 1.0 } else { -1.0 };
-            let l = self.hand.phalanx_lengths_m[self.n - 1] as f32;
             self.world.insert_collider(
                 ColliderBuilder::ball(TIP_RADIUS_M)
-                    .translation(Vector::new(s * l, 0.0))
+                    .translation(Vector::new(side.sign() as f32 * l, 0.0))
                     .density(0.0)
                     .friction(0.0)
                     .collision_groups(groups(TIP_BIT, FLOOR_BIT)),

@@ -8,7 +8,7 @@
 //! out byte for byte as an uninterrupted run writes it (the same record batches, one row group
 //! per chunk).
 
-use super::output::{output_error, Chunk, SHA_KEY};
+use super::output::{output_error, sweep_sha256, temporary_prefix, Chunk, SHA_KEY};
 use super::{Sweep, SweepError};
 use arrow::array::{Array, StringArray, UInt64Array};
 use arrow::datatypes::Schema;
@@ -45,7 +45,8 @@ impl Checkpoints {
             std::fs::remove_dir_all(&dir).map_err(|e| output_error(&dir, e))?;
         }
         std::fs::create_dir_all(&dir).map_err(|e| output_error(&dir, e))?;
-        let stale = [format!(".{stem}.parquet.tmp-"), format!(".{stem}.csv.tmp-")];
+        let stale =
+            ["parquet", "csv"].map(|ext| temporary_prefix(Path::new(&format!("{stem}.{ext}"))));
         for entry in std::fs::read_dir(out_dir).map_err(|e| output_error(out_dir, e))? {
             let path = entry.map_err(|e| output_error(out_dir, e))?.path();
             let name = path.file_name().map(|n| n.to_string_lossy().into_owned());
@@ -113,12 +114,7 @@ impl Checkpoints {
         let file = File::open(&path).map_err(|e| output_error(&path, e))?;
         let builder =
             ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| output_error(&path, e))?;
-        let sha = builder
-            .metadata()
-            .file_metadata()
-            .key_value_metadata()
-            .and_then(|kv| kv.iter().find(|k| k.key == SHA_KEY))
-            .and_then(|k| k.value.clone());
+        let sha = sweep_sha256(builder.metadata().file_metadata());
         if sha.as_deref() != Some(self.sha256.as_str()) {
             return Err(bad(format!(
                 "this chunk was written by another sweep file (sha256 {}, this one {})",

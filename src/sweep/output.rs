@@ -210,10 +210,15 @@ fn csv_record(r: &DesignResult, layout: Layout) -> Vec<String> {
 
 /// The temporary name of a file being written: `.<name>.tmp-<pid>` beside it.
 fn temporary(path: &Path) -> PathBuf {
+    path.with_file_name(format!("{}{}", temporary_prefix(path), std::process::id()))
+}
+
+/// The name of every temporary file of `path`, any process's, up to the pid: `.<name>.tmp-`.
+pub(super) fn temporary_prefix(path: &Path) -> String {
     let name = path
         .file_name()
         .map_or("part".into(), |n| n.to_string_lossy());
-    path.with_file_name(format!(".{name}.tmp-{}", std::process::id()))
+    format!(".{name}.tmp-")
 }
 
 pub(super) fn output_error(path: &Path, e: impl std::fmt::Display) -> SweepError {
@@ -342,8 +347,12 @@ pub(super) fn part_sha256(path: &Path) -> Result<Option<String>, SweepError> {
     use parquet::file::reader::{FileReader, SerializedFileReader};
     let file = File::open(path).map_err(|e| output_error(path, e))?;
     let reader = SerializedFileReader::new(file).map_err(|e| output_error(path, e))?;
-    let kv = reader.metadata().file_metadata().key_value_metadata();
-    Ok(kv
+    Ok(sweep_sha256(reader.metadata().file_metadata()))
+}
+
+/// The sweep sha256 in a Parquet file's key-value metadata (a part's or a checkpoint's).
+pub(super) fn sweep_sha256(meta: &parquet::file::metadata::FileMetaData) -> Option<String> {
+    meta.key_value_metadata()
         .and_then(|kv| kv.iter().find(|k| k.key == SHA_KEY))
-        .and_then(|k| k.value.clone()))
+        .and_then(|k| k.value.clone())
 }
