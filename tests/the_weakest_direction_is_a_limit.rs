@@ -30,6 +30,10 @@ fn assert_limit_is_infimum(file: &str, model: &StaticModel, g: &Grasp, w: &Weake
     let b = w.boundary.as_ref().unwrap();
     assert_eq!(b.angle_rad, 0.0);
     assert!(b.monotone);
+    assert_eq!(
+        w.infimum_angle_rad, 0.0,
+        "{file}: the limit is where the infimum is"
+    );
     assert!(w.grid.iter().all(|&(_, f)| w.infimum_n < f), "{file}");
     assert!(w.infimum_n < w.f_h_refined_n);
     let near = hold_curve(model, g, 1e-7, &opts).f_h_refined_n;
@@ -75,7 +79,20 @@ fn the_proximal_stop_changes_the_three_phalanx_weakest_direction() {
     assert!(w.angle_rad > 0.0 && w.angle_rad < 1f64.to_radians());
     assert!(w.grid.iter().all(|&(_, f)| w.infimum_n <= f));
     assert!(w.infimum_n < b.f_h_refined_n);
-    assert_eq!(w.infimum_n, w.f_h_refined_n);
+    // The infimum is the smallest F_h the search computed, inside (0°, 1°): the refined minimum
+    // or, where F_h(W) is not unimodal on the way to the palm, a direction of the approach.
+    assert!(w.infimum_n <= w.f_h_refined_n);
+    assert!(b.approach.iter().all(|&(_, f)| w.infimum_n <= f));
+    let found = std::iter::once((w.angle_rad, w.f_h_refined_n)).chain(b.approach.iter().copied());
+    assert!(
+        found
+            .into_iter()
+            .any(|(a, f)| a == w.infimum_angle_rad && f == w.infimum_n),
+        "the infimum {} N at {} rad is a computed direction",
+        w.infimum_n,
+        w.infimum_angle_rad
+    );
+    assert!(w.infimum_angle_rad > 0.0 && w.infimum_angle_rad < 1f64.to_radians());
 
     // The same hand with the proximal joint free to turn below the palm (no stop in reach).
     let mut unstopped = s.hand.clone();
@@ -83,10 +100,9 @@ fn the_proximal_stop_changes_the_three_phalanx_weakest_direction() {
     let (model, g, free) = weakest(&unstopped, &s);
     assert_limit_is_infimum(file, &model, &g, &free);
     // A different answer in a different place: the limit W → 0⁺ without the stop (1.14182 N),
-    // inside at W ≈ 0.72° with it (1.14190 N since the events are located by the margins,
-    // 1.14160 N at 0.69° with bisection). The values are not compared: near 0.7° three contacts
-    // change within micrometres and F_h(W) is rough to about 3e-4 N (README, "The weakest
-    // direction"), more than the two differ.
+    // inside with it (1.13835 N at W = 0.1°, the approach's point below the refined minimum,
+    // 1.14190 N at 0.724°). The values are not compared: near the palm F_h(W) is rough (README,
+    // "The weakest direction": a 0.01° scan finds 1.13790 N at 0.26°), more than the two differ.
     assert!(free.at_boundary);
 }
 

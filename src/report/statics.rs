@@ -100,6 +100,7 @@ impl StaticAnalysis {
                         "q_hold": w.q_hold,
                         "grid": w.grid.iter().map(|(a, f)| json!([tidy(a.to_degrees()), f])).collect::<Vec<_>>(),
                         "infimum_f_h_n": w.infimum_n,
+                        "infimum_angle_deg": tidy(w.infimum_angle_rad.to_degrees()),
                         "q_hold_infimum": w.q_hold_infimum,
                         "at_boundary": w.at_boundary,
                         "limit": w.boundary.as_ref().map(limit_json),
@@ -202,6 +203,14 @@ impl StaticAnalysis {
                 w.q_hold_infimum,
                 b.peak_contacts
             );
+            } else if w.infimum_n < w.f_h_refined_n {
+                let _ = writeln!(
+                    s,
+                    "infimum             W = {:.3}°: F_h = {:.4} N, Q_hold = {:.3} (on the approach to the palm: F_h(W) is not unimodal there)",
+                    w.infimum_angle_rad.to_degrees(),
+                    w.infimum_n,
+                    w.q_hold_infimum
+                );
             }
         }
         s

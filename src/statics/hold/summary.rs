@@ -60,9 +60,13 @@ pub struct WeakestDirection {
     pub q_hold: f64,
     /// (W, refined F_h) on the search grid.
     pub grid: Vec<(f64, f64)>,
-    /// The infimum of F_h over the open interval (0°, 180°) (N): the refined minimum, or the
-    /// limit at a boundary when F_h keeps falling towards it.
+    /// The infimum of F_h over the open interval (0°, 180°) (N): the smallest F_h the search
+    /// computed (the refined minimum, or a direction of the approach to a boundary below it), or
+    /// the limit at a boundary when F_h keeps falling towards it.
     pub infimum_n: f64,
+    /// Where the infimum was found (rad): the refined minimum's W, an approach direction's, or
+    /// the boundary (0 or π) when it is the limit there.
+    pub infimum_angle_rad: f64,
     /// The infimum / (T_a / L): Q_hold over every direction.
     pub q_hold_infimum: f64,
     /// The infimum is a limit at the boundary (W → 0⁺ or W → 180°⁻), not attained inside.
@@ -172,9 +176,16 @@ pub fn weakest_direction(
     let at_boundary = boundary
         .as_ref()
         .is_some_and(|b| b.monotone && b.f_h_refined_n < f_best);
-    let infimum_n = match &boundary {
-        Some(b) if at_boundary => b.f_h_refined_n,
-        _ => f_best,
+    let (infimum_angle_rad, infimum_n) = match &boundary {
+        Some(b) if at_boundary => (b.angle_rad, b.f_h_refined_n),
+        // F_h(W) need not be unimodal between the grid's end and the boundary (the three-phalanx
+        // hand's is rough there): a direction of the approach may lie below the refined minimum,
+        // and the infimum is never above an F_h the search computed.
+        Some(b) => b
+            .approach
+            .iter()
+            .fold((w_best, f_best), |m, &p| if p.1 < m.1 { p } else { m }),
+        None => (w_best, f_best),
     };
     Some(WeakestDirection {
         angle_rad: w_best,
@@ -182,6 +193,7 @@ pub fn weakest_direction(
         q_hold: f_best / scale,
         grid,
         infimum_n,
+        infimum_angle_rad,
         q_hold_infimum: infimum_n / scale,
         at_boundary,
         boundary,
