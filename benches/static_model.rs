@@ -10,6 +10,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use handrig::progress::Silent;
+use handrig::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
 use handrig::statics::grasp::{find_grasp, radius_search};
 use handrig::statics::hold::{hold_summary, weakest_direction};
 use handrig::statics::{weakest_grid_rad, HoldOptions};
@@ -95,9 +96,26 @@ fn benches(c: &mut Criterion) {
         let g = find_grasp(&model).unwrap();
         let grid = weakest_grid_rad(&s.analysis);
         let opts = HoldOptions::for_scenario(s);
+        // The bound `handrig static` gives the grid: the smallest F_h of the scenario's directions.
+        let rad: Vec<f64> = s
+            .pull
+            .directions_deg
+            .iter()
+            .map(|d| d.to_radians())
+            .collect();
+        let bound = hold_summary(&model, &g, &rad, &opts).weakest_bound_n();
         group.bench_function(s.name.as_str(), |b| {
             b.iter(|| {
-                weakest_direction(&model, &g, &grid, 1e-4f64.to_radians(), &opts, &Silent).unwrap()
+                weakest_direction(
+                    &model,
+                    &g,
+                    &grid,
+                    WEAKEST_ANGLE_TOL_RAD,
+                    &opts,
+                    bound,
+                    &Silent,
+                )
+                .unwrap()
             })
         });
     }

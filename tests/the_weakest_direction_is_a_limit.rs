@@ -5,8 +5,9 @@
 mod common;
 
 use handrig::progress::Silent;
+use handrig::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
 use handrig::statics::{
-    find_grasp, hold_curve, weakest_direction, weakest_grid_rad, Grasp, HoldOptions,
+    find_grasp, hold_curve, hold_summary, weakest_direction, weakest_grid_rad, Grasp, HoldOptions,
     WeakestDirection,
 };
 use handrig::{Hand, Scenario, StaticModel};
@@ -17,7 +18,8 @@ fn weakest(hand: &Hand, s: &Scenario) -> (StaticModel, Grasp, WeakestDirection) 
     let g = find_grasp(&model).unwrap();
     let opts = HoldOptions::for_scenario(s);
     let grid = weakest_grid_rad(&s.analysis);
-    let w = weakest_direction(&model, &g, &grid, 1e-6, &opts, &Silent).unwrap();
+    // Every grid curve to its end (no bound), so that every grid value is there to check.
+    let w = weakest_direction(&model, &g, &grid, 1e-6, &opts, None, &Silent).unwrap();
     (model, g, w)
 }
 
@@ -34,7 +36,10 @@ fn assert_limit_is_infimum(file: &str, model: &StaticModel, g: &Grasp, w: &Weake
         w.infimum_angle_rad, 0.0,
         "{file}: the limit is where the infimum is"
     );
-    assert!(w.grid.iter().all(|&(_, f)| w.infimum_n < f), "{file}");
+    assert!(
+        w.grid.iter().all(|&(_, f)| w.infimum_n < f.unwrap()),
+        "{file}"
+    );
     assert!(w.infimum_n < w.f_h_refined_n);
     let near = hold_curve(model, g, 1e-7, &opts).f_h_refined_n;
     assert!(
@@ -77,7 +82,7 @@ fn the_proximal_stop_changes_the_three_phalanx_weakest_direction() {
         b.peak_contacts
     );
     assert!(w.angle_rad > 0.0 && w.angle_rad < 1f64.to_radians());
-    assert!(w.grid.iter().all(|&(_, f)| w.infimum_n <= f));
+    assert!(w.grid.iter().all(|&(_, f)| w.infimum_n <= f.unwrap()));
     assert!(w.infimum_n < b.f_h_refined_n);
     // The infimum is the smallest F_h the search computed, inside (0°, 1°): the refined minimum
     // or, where F_h(W) is not unimodal on the way to the palm, a direction of the approach.
@@ -137,6 +142,7 @@ fn the_grid_past_ninety_degrees_is_the_mirror_of_the_curves_below() {
                 .iter()
                 .find(|(wr, _)| (wr.to_degrees() - deg).abs() < 1e-9)
                 .unwrap();
+            let f = f.unwrap();
             let pulled = hold_curve(&model, &g, wr, &opts).f_h_refined_n;
             assert!(
                 (pulled - f).abs() <= 1e-9 * pulled,
@@ -147,5 +153,65 @@ fn the_grid_past_ninety_degrees_is_the_mirror_of_the_curves_below() {
         let mut off = g.state;
         off.position.x += 1e-6;
         assert!(!off.is_mirror_symmetric());
+    }
+}
+
+/// `handrig static` stops a grid curve once its force passes the smallest F_h of the scenario's
+/// directions (such a direction cannot be the weakest). The weakest direction comes out bit for
+/// bit as with every grid curve followed to its end, each value kept is the whole curve's, and
+/// every direction left out has an F_h above the bound, for both paper hands and the corner hand.
+#[test]
+fn a_bounded_grid_finds_the_same_weakest_direction() {
+    for file in [
+        "scenarios/two_phalanx.toml",
+        "scenarios/three_phalanx.toml",
+        "scenarios/three_phalanx_table2_rounded.toml",
+    ] {
+        let s = Scenario::from_file(Path::new(file)).unwrap();
+        let model = StaticModel::new(&s.hand, s.object_radius_m);
+        let g = find_grasp(&model).unwrap();
+        let opts = HoldOptions::for_scenario(&s);
+        let grid = weakest_grid_rad(&s.analysis);
+        let rad: Vec<f64> = s
+            .pull
+            .directions_deg
+            .iter()
+            .map(|d| d.to_radians())
+            .collect();
+        let bound = hold_summary(&model, &g, &rad, &opts).weakest_bound_n();
+        let search = |b| {
+            weakest_direction(&model, &g, &grid, WEAKEST_ANGLE_TOL_RAD, &opts, b, &Silent).unwrap()
+        };
+        let (full, bounded) = (search(None), search(bound));
+        assert_eq!(full.grid_bound_n, None);
+        assert_eq!(bounded.grid_bound_n, bound, "{file}");
+        let bits = |w: &WeakestDirection| {
+            [
+                w.angle_rad,
+                w.f_h_refined_n,
+                w.infimum_n,
+                w.infimum_angle_rad,
+            ]
+            .map(f64::to_bits)
+        };
+        assert_eq!(bits(&full), bits(&bounded), "{file}");
+        assert_eq!(full.at_boundary, bounded.at_boundary);
+        let bound = bound.unwrap();
+        let mut left_out = 0;
+        for (&(w1, f1), &(w2, f2)) in full.grid.iter().zip(&bounded.grid) {
+            assert_eq!(w1.to_bits(), w2.to_bits());
+            let f1 = f1.unwrap();
+            match f2 {
+                Some(f2) => assert_eq!(f1.to_bits(), f2.to_bits(), "{file} W = {w1}"),
+                None => {
+                    left_out += 1;
+                    assert!(
+                        f1 > bound,
+                        "{file} W = {w1}: F_h {f1} left out below {bound}"
+                    );
+                }
+            }
+        }
+        assert!(left_out > 0, "{file}: the bound leaves no direction out");
     }
 }

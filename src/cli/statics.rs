@@ -24,6 +24,12 @@ pub struct StaticArgs {
     /// Skip the weakest-direction search.
     #[arg(long)]
     no_weakest: bool,
+    /// Follow every curve of the weakest direction's 1° grid to its end, so that the JSON's
+    /// `weakest.grid` holds F_h at every direction. By default a grid curve stops once its force
+    /// passes the smallest F_h of the directions above (its grid value is then null): the same
+    /// weakest direction, at about 0.6 of the time.
+    #[arg(long)]
+    full_grid: bool,
 }
 
 pub fn run(a: &StaticArgs, progress: SharedProgress) -> Result<ExitCode> {
@@ -34,6 +40,7 @@ pub fn run(a: &StaticArgs, progress: SharedProgress) -> Result<ExitCode> {
     let req = StaticRequest {
         directions_deg: a.directions.clone(),
         weakest: !a.no_weakest,
+        full_grid: a.full_grid,
         progress,
     };
     let analysis = analyse(&scn, &req);

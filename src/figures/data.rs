@@ -128,12 +128,16 @@ pub fn figure_data(s: &Scenario, req: &FigureRequest) -> Result<FigureData, Figu
         &weakest_grid_rad(&s.analysis),
         WEAKEST_ANGLE_TOL_RAD,
         &opts,
+        None, // the figure draws the whole F_h(W): every grid curve to its end
         &*req.progress,
     )
     .ok_or_else(|| FigureError::Data("no directions".into()))?;
     let fh_vs_w = vec![(
         "refined F_h".to_string(),
-        w.grid.iter().map(|&(a, f)| (a.to_degrees(), f)).collect(),
+        w.grid
+            .iter()
+            .filter_map(|&(a, f)| f.map(|f| (a.to_degrees(), f)))
+            .collect(),
     )];
     Ok(FigureData {
         scenario: s.name.clone(),

@@ -99,6 +99,7 @@ impl StaticAnalysis {
                         "f_h_refined_n": w.f_h_refined_n,
                         "q_hold": w.q_hold,
                         "grid": w.grid.iter().map(|(a, f)| json!([tidy(a.to_degrees()), f])).collect::<Vec<_>>(),
+                        "grid_bound_n": w.grid_bound_n,
                         "infimum_f_h_n": w.infimum_n,
                         "infimum_angle_deg": tidy(w.infimum_angle_rad.to_degrees()),
                         "q_hold_infimum": w.q_hold_infimum,

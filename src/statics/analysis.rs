@@ -23,6 +23,10 @@ pub struct StaticRequest {
     pub directions_deg: Option<Vec<f64>>,
     /// Search the weakest direction over (0°, 180°).
     pub weakest: bool,
+    /// Follow every curve of the weakest direction's grid to its end, for the whole F_h(W)
+    /// (`--full-grid`); by default a grid curve stops once it passes the smallest F_h of the
+    /// directions above ([`weakest_direction`]'s bound: the same weakest direction).
+    pub full_grid: bool,
     /// Where the weakest-direction sweep reports its progress.
     pub progress: SharedProgress,
 }
@@ -32,6 +36,7 @@ impl Default for StaticRequest {
         StaticRequest {
             directions_deg: None,
             weakest: true,
+            full_grid: false,
             progress: silent(),
         }
     }
@@ -114,6 +119,7 @@ pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
         radii,
         hold,
     } = grasp_and_hold(scenario, &directions_deg);
+    let bound = hold.as_ref().and_then(|h| h.weakest_bound_n());
     let weakest = match &grasp {
         Ok(g) if req.weakest => weakest_direction(
             &model,
@@ -121,6 +127,7 @@ pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
             &weakest_grid_rad(&scenario.analysis),
             WEAKEST_ANGLE_TOL_RAD,
             &HoldOptions::for_scenario(scenario),
+            bound.filter(|_| !req.full_grid),
             &*req.progress,
         ),
         _ => None,

@@ -104,6 +104,7 @@ pub fn evaluate_scenario(
             &weakest_grid_rad(&scenario.analysis),
             WEAKEST_ANGLE_TOL_RAD,
             &HoldOptions::for_scenario(scenario),
+            hold.as_ref().and_then(|h| h.weakest_bound_n()),
             &Silent,
         )
         .map(|w| Weakest {

@@ -34,6 +34,10 @@ pub struct HoldOptions {
     pub max_travel_m: f64,
     /// Precision of the located contact events and of the curve's end (m).
     pub event_tol_m: f64,
+    /// Follow the curve only until a point's force passes this (N): for a search that needs
+    /// only to know that F_h exceeds it (the weakest direction's grid). The curve then ends
+    /// [`CurveEnd::AboveBound`] and its F_h is a lower bound. `None`: to its end.
+    pub stop_above_n: Option<f64>,
 }
 
 impl HoldOptions {
@@ -53,6 +57,7 @@ impl Default for HoldOptions {
             sample_step_m: 1e-3,
             max_travel_m: 1.0,
             event_tol_m: 1e-9,
+            stop_above_n: None,
         }
     }
 }
@@ -125,6 +130,9 @@ pub enum CurveEnd {
     /// curve cannot follow; the walk would otherwise creep on by nanometres. The curve ends where
     /// it was found.
     Chatter,
+    /// A point's force passed [`HoldOptions::stop_above_n`]: F_h is above it, and the rest of
+    /// the curve was not followed.
+    AboveBound,
 }
 
 /// How many contact changes in a row, each close to the last, end a curve as
@@ -136,7 +144,8 @@ pub const CHATTER_CHANGES: u32 = 16;
 pub const CHATTER_SPAN: f64 = 1e3;
 
 impl std::fmt::Display for CurveEnd {
-    /// The serde name: `fold`, `no_finger_equilibrium`, `palm`, `max_travel`, `chatter`.
+    /// The serde name: `fold`, `no_finger_equilibrium`, `palm`, `max_travel`, `chatter`,
+    /// `above_bound`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         crate::model::write_serde_name(self, f)
     }
@@ -256,6 +265,11 @@ impl<'a> Walk<'a> {
     /// One step: onwards with the same contacts, across a located contact change, or a halved
     /// step after a failure. `Some` when the curve ends.
     fn advance(&mut self) -> Option<CurveEnd> {
+        if let (Some(bound), Some(last)) = (self.opts.stop_above_n, self.points.last()) {
+            if last.force_n > bound {
+                return Some(CurveEnd::AboveBound);
+            }
+        }
         if self.u >= self.opts.max_travel_m {
             return Some(CurveEnd::MaxTravel);
         }

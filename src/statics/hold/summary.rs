@@ -1,6 +1,6 @@
 //! F_h over a set of directions and Q_hold (Eq. 2), and the weakest pull direction.
 
-use super::{hold_curve, HoldCurve, HoldOptions};
+use super::{hold_curve, CurveEnd, HoldCurve, HoldOptions};
 use crate::math::{golden_max_par, Vec2};
 use crate::model::{AnalysisSpec, Contacts};
 use crate::progress::Progress;
@@ -17,6 +17,18 @@ pub struct HoldSummary {
     pub q_hold: f64,
     /// The same with the refined F_h.
     pub q_hold_refined: f64,
+}
+
+impl HoldSummary {
+    /// The smallest refined F_h of these directions, a bound for the weakest direction's grid
+    /// ([`weakest_direction`]); `None` without directions.
+    pub fn weakest_bound_n(&self) -> Option<f64> {
+        self.curves
+            .iter()
+            .map(|c| c.f_h_refined_n)
+            .filter(|f| f.is_finite())
+            .min_by(f64::total_cmp)
+    }
 }
 
 /// Hold curves for `angles_rad` and Q_hold (Eq. 2). The curves are independent and are
@@ -58,8 +70,13 @@ pub struct WeakestDirection {
     pub f_h_refined_n: f64,
     /// F_h / (T_a / L).
     pub q_hold: f64,
-    /// (W, refined F_h) on the search grid.
-    pub grid: Vec<(f64, f64)>,
+    /// (W, refined F_h) on the search grid; `None` where the direction's curve passed
+    /// `grid_bound_n` and was not followed further (F_h is above the bound, so it is not the
+    /// weakest).
+    pub grid: Vec<(f64, Option<f64>)>,
+    /// The bound the grid's curves were stopped at (N): the smallest F_h of the directions
+    /// already computed; `None` when every grid curve was followed to its end.
+    pub grid_bound_n: Option<f64>,
     /// The infimum of F_h over the open interval (0°, 180°) (N): the smallest F_h the search
     /// computed (the refined minimum, or a direction of the approach to a boundary below it), or
     /// the limit at a boundary when F_h keeps falling towards it.
@@ -134,7 +151,10 @@ fn boundary_limit(
 }
 
 /// Search W over `grid_rad` for the smallest refined F_h, then refine the angle between the grid
-/// neighbours of the minimum to `angle_tol_rad` by golden section.
+/// neighbours of the minimum to `angle_tol_rad` by golden section. With `bound_n` (an F_h already
+/// known, such as the smallest of the scenario's directions) a grid direction's curve is followed
+/// only until its force passes the bound: such a direction cannot be the weakest. The result is
+/// the same; only the grid's values above the bound are left out ([`bounded_grid`]).
 /// Directions done are reported to `progress`.
 pub fn weakest_direction(
     model: &StaticModel,
@@ -142,14 +162,12 @@ pub fn weakest_direction(
     grid_rad: &[f64],
     angle_tol_rad: f64,
     opts: &HoldOptions,
+    bound_n: Option<f64>,
     progress: &dyn Progress,
 ) -> Option<WeakestDirection> {
     let f_h = |w: f64| hold_curve(model, grasp, w, opts).f_h_refined_n;
-    let grid = grid_f_h(&f_h, model.mirrors(&grasp.state), grid_rad, progress);
-    let (i_min, &(w_min, f_min)) = grid
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))?;
+    let (grid, grid_bound_n) = bounded_grid((model, grasp), grid_rad, opts, bound_n, progress);
+    let (i_min, w_min, f_min) = grid_minimum(&grid)?;
     let curve = |w: f64| hold_curve(model, grasp, w, opts);
     let edge = match i_min {
         0 => Some(0.0),
@@ -192,12 +210,53 @@ pub fn weakest_direction(
         f_h_refined_n: f_best,
         q_hold: f_best / scale,
         grid,
+        grid_bound_n,
         infimum_n,
         infimum_angle_rad,
         q_hold_infimum: infimum_n / scale,
         at_boundary,
         boundary,
     })
+}
+
+/// The grid's smallest value: its index, W and F_h; `None` for a grid without values.
+fn grid_minimum(grid: &[(f64, Option<f64>)]) -> Option<(usize, f64, f64)> {
+    grid.iter()
+        .enumerate()
+        .filter_map(|(i, &(w, f))| f.map(|f| (i, w, f)))
+        .min_by(|a, b| a.2.total_cmp(&b.2))
+}
+
+/// F_h on the grid, each direction's curve stopped once its force passes `bound_n`
+/// ([`HoldOptions::stop_above_n`]; `None` in the grid there), and the bound used. A curve not
+/// stopped is followed to its end, so its value is exact even where it ends above the bound.
+/// Every stopped direction's F_h is above the bound, so when the smallest exact value is at most
+/// the bound it is the grid's minimum; otherwise (no direction at or below the bound, as can
+/// happen when the bound's direction is off the grid) the grid is followed again without it.
+fn bounded_grid(
+    (model, grasp): (&StaticModel, &Grasp),
+    grid_rad: &[f64],
+    opts: &HoldOptions,
+    bound_n: Option<f64>,
+    progress: &dyn Progress,
+) -> (Vec<(f64, Option<f64>)>, Option<f64>) {
+    let mirrors = model.mirrors(&grasp.state);
+    if let Some(bound) = bound_n {
+        let bounded = HoldOptions {
+            stop_above_n: Some(bound),
+            ..*opts
+        };
+        let f_h = |w: f64| {
+            let c = hold_curve(model, grasp, w, &bounded);
+            (c.end != CurveEnd::AboveBound).then_some(c.f_h_refined_n)
+        };
+        let grid = grid_f_h(&f_h, mirrors, grid_rad, progress);
+        if grid_minimum(&grid).is_some_and(|(_, _, f)| f <= bound) {
+            return (grid, Some(bound));
+        }
+    }
+    let f_h = |w: f64| Some(hold_curve(model, grasp, w, opts).f_h_refined_n);
+    (grid_f_h(&f_h, mirrors, grid_rad, progress), None)
 }
 
 /// Refined F_h at each grid direction, the independent curves followed in parallel (order and
@@ -207,11 +266,11 @@ pub fn weakest_direction(
 /// value, and only W ≤ 90° is followed. (`tests/the_weakest_direction_is_a_limit.rs` checks the
 /// mirrored values against the curves themselves.)
 fn grid_f_h(
-    f_h: &(dyn Fn(f64) -> f64 + Sync),
+    f_h: &(dyn Fn(f64) -> Option<f64> + Sync),
     mirrors: bool,
     grid_rad: &[f64],
     progress: &dyn Progress,
-) -> Vec<(f64, f64)> {
+) -> Vec<(f64, Option<f64>)> {
     let pi = std::f64::consts::PI;
     let mirror_of = |w: f64| -> Option<usize> {
         if !mirrors || w <= 0.5 * pi {
@@ -224,7 +283,7 @@ fn grid_f_h(
     let mirrors: Vec<Option<usize>> = grid_rad.iter().map(|&w| mirror_of(w)).collect();
     let own = mirrors.iter().filter(|m| m.is_none()).count();
     let task = progress.start("weakest direction", own as u64);
-    let followed: Vec<Option<f64>> = grid_rad
+    let followed: Vec<Option<Option<f64>>> = grid_rad
         .par_iter()
         .zip(&mirrors)
         .map(|(&w, m)| {
