@@ -15,7 +15,7 @@ use handrig::ContactModel;
 use handrig::Scenario;
 use std::time::Duration;
 
-fn config(model: ContactModel, dt_ms: Option<f64>, substeps: usize) -> Scenario {
+fn config(model: ContactModel, dt_ms: Option<f64>, substeps: Option<usize>) -> Scenario {
     let mut s = Scenario::builtin_default();
     s.rig.contact_model = model;
     s.rig.time_step_s = dt_ms.map(|d| d * 1e-3);
@@ -40,16 +40,16 @@ fn benches(c: &mut Criterion) {
     g.sample_size(10).measurement_time(Duration::from_secs(6));
     for (name, s) in [
         (
-            "rolling_discs_default_5ms_x4",
-            config(ContactModel::RollingDiscs, None, 4),
+            "rolling_discs_default_10ms_x3",
+            config(ContactModel::RollingDiscs, None, None),
+        ),
+        (
+            "rolling_discs_5ms_x4",
+            config(ContactModel::RollingDiscs, Some(5.0), Some(4)),
         ),
         (
             "frictionless_default_3.5ms_x4",
-            config(ContactModel::Frictionless, None, 4),
-        ),
-        (
-            "frictionless_5ms_x2",
-            config(ContactModel::Frictionless, Some(5.0), 2),
+            config(ContactModel::Frictionless, None, None),
         ),
     ] {
         let req = request(Some(out.clone()));
@@ -71,7 +71,7 @@ fn benches(c: &mut Criterion) {
     // What recording costs: the default pull without recording, with MCAP, with MCAP and .rrd.
     let mut g = c.benchmark_group("recording_overhead_90deg_two_phalanx");
     g.sample_size(10).measurement_time(Duration::from_secs(6));
-    let s = config(ContactModel::RollingDiscs, None, 4);
+    let s = config(ContactModel::RollingDiscs, None, None);
     for (name, out_dir, rerun) in [
         ("no_recording", None, RerunOutput::None),
         ("mcap", Some(out.clone()), RerunOutput::None),
@@ -93,8 +93,8 @@ fn timestep_table(_c: &mut Criterion) {
         "\nmodel          dt(ms) sub   F_h err   rms    agree  steps   wall(s)  us/step  realtime"
     );
     for model in [ContactModel::RollingDiscs, ContactModel::Frictionless] {
-        for (dt, sub) in [(2.0, 4), (3.5, 4), (5.0, 4), (5.0, 2), (8.0, 4)] {
-            let s = config(model, Some(dt), sub);
+        for (dt, sub) in [(2.0, 4), (3.5, 4), (5.0, 4), (5.0, 2), (8.0, 4), (10.0, 3)] {
+            let s = config(model, Some(dt), Some(sub));
             let mut walls = Vec::new();
             let mut last = None;
             for _ in 0..3 {

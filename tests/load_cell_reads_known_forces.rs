@@ -19,7 +19,7 @@ fn specs() -> Vec<RigSpec> {
             out.push(RigSpec {
                 contact_model: model,
                 time_step_s: Some(dt),
-                substeps: sub,
+                substeps: Some(sub),
                 ..RigSpec::default()
             });
         }
@@ -46,7 +46,7 @@ fn the_load_cell_reads_a_known_pull() {
                 "{:?} dt {:?} x {}: W = {w_deg}: load cell {f:?}, expected {eu:?}",
                 spec.contact_model,
                 spec.time_step_s,
-                spec.substeps
+                spec.substeps()
             );
         }
     }
@@ -69,7 +69,7 @@ fn contact_forces_read_a_known_push() {
             "{:?} dt {:?} x {}: palm force {palm:?}",
             spec.contact_model,
             spec.time_step_s,
-            spec.substeps
+            spec.substeps()
         );
     }
 }

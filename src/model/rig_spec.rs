@@ -2,7 +2,7 @@
 //! it runs. Every number the rig uses is a field here or a named constant in `rig`, with its
 //! reason.
 
-use super::hand::Hand;
+use super::hand::{Actuation, Hand};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -92,11 +92,16 @@ pub struct RigSpec {
     pub load_cell_stiffness_n_per_m: f64,
     /// How the object touches the phalanges.
     pub contact_model: ContactModel,
-    /// Simulation time step (s); `None` takes the contact model's default (see
-    /// [`RigSpec::time_step`]).
+    /// Simulation time step (s); `None` takes the default (see [`RigSpec::time_step`]).
     pub time_step_s: Option<f64>,
-    /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`).
-    pub substeps: usize,
+    /// rapier substeps per step (`IntegrationParameters::num_solver_iterations`); `None` takes
+    /// the default (see [`RigSpec::substeps`]).
+    pub substeps: Option<usize>,
+    /// Set by [`RigSpec::fit_to`]: the hand has two phalanges per finger and a constant cable
+    /// tension, the hands the pull's coarse step [`COARSE_TIME_STEP_S`] was measured on. The
+    /// acceleration test and the grasp range clear it: their runs were measured at the finer
+    /// step (at the coarse one the accelerated grasp blows up, the grasp range changes).
+    pub coarse_step_hand: bool,
     /// Inner PGS iterations per substep (`num_internal_pgs_iterations`); `None` takes the contact
     /// model's default (8 for rolling discs, 4 frictionless: with fewer, the discs' friction and
     /// the closed chain of fingers, object and carriage are not converged and the rig oscillates).
@@ -189,7 +194,8 @@ impl Default for RigSpec {
             load_cell_stiffness_n_per_m: DEFAULT_LOAD_CELL_STIFFNESS_N_PER_M,
             contact_model: ContactModel::RollingDiscs,
             time_step_s: None,
-            substeps: 4,
+            substeps: None,
+            coarse_step_hand: false,
             pgs_iterations: None,
             sample_rate_hz: 100.0,
             contact_frequency_hz: 1e4,
@@ -232,11 +238,30 @@ pub const MAX_FRICTION_COEFFICIENT: f64 = 2.0;
 /// or blows up (measured, README).
 pub const STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M: f64 = 2e4;
 
+/// The default time step (s) of a two-finger pull of a two-phalanx hand at constant tension on
+/// rolling discs: the coarsest that passes every row of the curve gate for those hands (the
+/// paper's, with return springs, with the flexion stop; measured, README "The virtual rig"), in
+/// 0.46 of the 5 ms × 4 step's time. A three-phalanx hand at 10 ms chatters (its contacts
+/// flicker, the grasp does not settle, whatever the substeps), an elastic cable at 5 N/mm fails
+/// the 30° RMS (its torque is explicit per step), and the frictionless disc settles 0.12 mm deep
+/// in the grasp (more than the 0.1 mm the pulls are held to; the penetration under a load grows
+/// with the substep squared), so they keep the finer defaults.
+pub const COARSE_TIME_STEP_S: f64 = 10e-3;
+
+/// The substeps of [`COARSE_TIME_STEP_S`]: 2 ring at the 90° release (+80-94 % on the peak).
+pub const COARSE_SUBSTEPS: usize = 3;
+
+/// The default substeps per step, but for [`COARSE_SUBSTEPS`].
+pub const DEFAULT_SUBSTEPS: usize = 4;
+
 impl RigSpec {
-    /// Fit the settings to `hand`: with a held cable stiffer than
+    /// Fit the settings to `hand`: note whether it is a hand of the coarse pull step
+    /// ([`COARSE_TIME_STEP_S`]); with a held cable stiffer than
     /// [`STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M`] and no time step given, the default step
     /// shrinks in proportion to the stiffness (a locked actuator: 1 ms).
     pub fn fit_to(&mut self, hand: &Hand) {
+        self.coarse_step_hand =
+            hand.phalanges() == 2 && hand.actuation == Actuation::ConstantTension;
         let Some(k) = hand.actuation.held_stiffness_n_per_m() else {
             return;
         };
@@ -246,10 +271,35 @@ impl RigSpec {
         }
     }
 
-    /// The time step in use (s).
+    /// Whether the coarse pull step applies: a hand it was measured on ([`RigSpec::fit_to`]),
+    /// neither the step nor the substeps given, rolling discs, both fingers (the one-finger rig
+    /// hangs the object on its load cell's spring).
+    fn coarse(&self) -> bool {
+        self.coarse_step_hand
+            && self.time_step_s.is_none()
+            && self.substeps.is_none()
+            && self.contact_model == ContactModel::RollingDiscs
+            && !self.one_finger()
+    }
+
+    /// The time step in use (s): the scenario's, or [`COARSE_TIME_STEP_S`] where it applies, or
+    /// the contact model's default.
     pub fn time_step(&self) -> f64 {
-        self.time_step_s
-            .unwrap_or(self.contact_model.default_time_step_s())
+        match (self.time_step_s, self.coarse()) {
+            (Some(dt), _) => dt,
+            (None, true) => COARSE_TIME_STEP_S,
+            (None, false) => self.contact_model.default_time_step_s(),
+        }
+    }
+
+    /// The substeps in use: the scenario's, or [`COARSE_SUBSTEPS`] with the coarse step, or
+    /// [`DEFAULT_SUBSTEPS`].
+    pub fn substeps(&self) -> usize {
+        match (self.substeps, self.coarse()) {
+            (Some(n), _) => n,
+            (None, true) => COARSE_SUBSTEPS,
+            (None, false) => DEFAULT_SUBSTEPS,
+        }
     }
 
     /// The friction coefficients (phalanges, palm) on the object under this contact model:

@@ -571,7 +571,7 @@ impl Checker<'_> {
             spec.time_step_s = Some(dt * 1e-3);
         }
         if let Some(n) = self.count(&r.substeps, "rig.substeps", 64) {
-            spec.substeps = n;
+            spec.substeps = Some(n);
         }
         spec.pgs_iterations = self.count(&r.pgs_iterations, "rig.pgs_iterations", 64);
         if let Some(v) = &r.sample_rate_hz {

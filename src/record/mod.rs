@@ -172,7 +172,7 @@ pub fn run_metadata(s: &Scenario, angle_deg: f64) -> BTreeMap<String, String> {
     put("direction_deg", format!("{angle_deg}"));
     put("contact_model", r.contact_model.to_string());
     put("time_step_s", format!("{}", r.time_step()));
-    put("substeps", format!("{}", r.substeps));
+    put("substeps", format!("{}", r.substeps()));
     put("pgs_iterations", format!("{}", r.pgs()));
     put("friction_coefficient", format!("{mu}"));
     put("palm_friction_coefficient", format!("{mu_palm}"));

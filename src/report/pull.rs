@@ -58,7 +58,7 @@ impl PullReport {
                         "sim_s": r.rig.sim_s,
                         "steps": r.rig.steps,
                         "time_step_ms": self.scenario.rig.time_step() * 1e3,
-                        "substeps": self.scenario.rig.substeps,
+                        "substeps": self.scenario.rig.substeps(),
                         "real_time_factor": r.rig.sim_s / r.rig.wall_s.max(1e-12),
                     },
                 })
@@ -78,7 +78,7 @@ impl PullReport {
             self.scenario.file,
             spec.contact_model,
             spec.time_step() * 1e3,
-            spec.substeps,
+            spec.substeps(),
             spec.sample_rate_hz
         );
         if !spec.static_model_is_reference() {

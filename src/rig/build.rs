@@ -120,7 +120,7 @@ impl<'a> Builder<'a> {
         );
         world.integration_parameters = IntegrationParameters {
             dt: spec.time_step() as f32,
-            num_solver_iterations: spec.substeps, // = substeps in rapier 0.36
+            num_solver_iterations: spec.substeps(), // = substeps in rapier 0.36
             num_internal_pgs_iterations: spec.pgs(),
             contact_softness: soft,
             static_contact_softness: soft,
