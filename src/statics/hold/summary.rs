@@ -154,7 +154,7 @@ fn boundary_limit(
 /// neighbours of the minimum to `angle_tol_rad` by golden section. With `bound_n` (an F_h already
 /// known, such as the smallest of the scenario's directions) a grid direction's curve is followed
 /// only until its force passes the bound: such a direction cannot be the weakest. The result is
-/// the same; only the grid's values above the bound are left out ([`bounded_grid`]).
+/// the same; only the grid's values above the bound are left out (`None` in the grid).
 /// Directions done are reported to `progress`.
 pub fn weakest_direction(
     model: &StaticModel,
