@@ -5,12 +5,11 @@
 mod common;
 
 use handrig::progress::Silent;
-use handrig::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
 use handrig::statics::{
-    find_grasp, hold_curve, hold_summary, weakest_direction, weakest_grid_rad, Grasp, HoldOptions,
+    find_grasp, hold_curve, weakest_direction, weakest_grid_rad, Grasp, HoldOptions,
     WeakestDirection,
 };
-use handrig::{Hand, Scenario, StaticModel};
+use handrig::{analyse, Hand, Scenario, StaticModel, StaticRequest};
 use std::path::Path;
 
 fn weakest(hand: &Hand, s: &Scenario) -> (StaticModel, Grasp, WeakestDirection) {
@@ -159,7 +158,8 @@ fn the_grid_past_ninety_degrees_is_the_mirror_of_the_curves_below() {
 /// `handrig static` stops a grid curve once its force passes the smallest F_h of the scenario's
 /// directions (such a direction cannot be the weakest). The weakest direction comes out bit for
 /// bit as with every grid curve followed to its end, each value kept is the whole curve's, and
-/// every direction left out has an F_h above the bound, for both paper hands and the corner hand.
+/// every direction left out has an F_h above the bound, for both paper hands and the Table 2 hand
+/// (`analyse` with and without `full_grid`, as `handrig static --full-grid` and without).
 #[test]
 fn a_bounded_grid_finds_the_same_weakest_direction() {
     for file in [
@@ -168,21 +168,24 @@ fn a_bounded_grid_finds_the_same_weakest_direction() {
         "scenarios/three_phalanx_table2_rounded.toml",
     ] {
         let s = Scenario::from_file(Path::new(file)).unwrap();
-        let model = StaticModel::new(&s.hand, s.object_radius_m);
-        let g = find_grasp(&model).unwrap();
-        let opts = HoldOptions::for_scenario(&s);
-        let grid = weakest_grid_rad(&s.analysis);
-        let rad: Vec<f64> = s
-            .pull
-            .directions_deg
-            .iter()
-            .map(|d| d.to_radians())
-            .collect();
-        let bound = hold_summary(&model, &g, &rad, &opts).weakest_bound_n();
-        let search = |b| {
-            weakest_direction(&model, &g, &grid, WEAKEST_ANGLE_TOL_RAD, &opts, b, &Silent).unwrap()
+        let search = |full_grid| {
+            let req = StaticRequest {
+                full_grid,
+                ..StaticRequest::default()
+            };
+            analyse(&s, &req).weakest.unwrap()
         };
-        let (full, bounded) = (search(None), search(bound));
+        let (full, bounded) = (search(true), search(false));
+        // The bound: the smallest refined F_h of the scenario's directions.
+        let bound = analyse(
+            &s,
+            &StaticRequest {
+                weakest: false,
+                ..StaticRequest::default()
+            },
+        )
+        .hold
+        .and_then(|h| h.weakest_bound_n());
         assert_eq!(full.grid_bound_n, None);
         assert_eq!(bounded.grid_bound_n, bound, "{file}");
         let bits = |w: &WeakestDirection| {
