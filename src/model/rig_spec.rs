@@ -244,8 +244,8 @@ pub const STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M: f64 = 2e4;
 /// 0.46 of the 5 ms × 4 step's time. A three-phalanx hand at 10 ms chatters (its contacts
 /// flicker, the grasp does not settle, whatever the substeps), an elastic cable at 5 N/mm fails
 /// the 30° RMS (its torque is explicit per step), and the frictionless disc settles 0.12 mm deep
-/// in the grasp (more than the 0.1 mm the pulls are held to; the penetration under a load grows
-/// with the substep squared), so they keep the finer defaults.
+/// in the grasp (more than the 0.1 mm the pulls are held to; the settled grasp sinks with the
+/// substep), so they keep the finer defaults.
 pub const COARSE_TIME_STEP_S: f64 = 10e-3;
 
 /// The substeps of [`COARSE_TIME_STEP_S`]: 2 ring at the 90° release (+80-94 % on the peak).
