@@ -8,7 +8,7 @@ use super::hold::{
 };
 use super::{HandState, StaticModel};
 use crate::model::Scenario;
-use crate::progress::{silent, SharedProgress};
+use crate::progress::{silent, Progress, SharedProgress};
 
 /// How precisely the weakest direction is refined between its grid neighbours (rad): 0.001°.
 /// At a smooth minimum F_h misses the least value by ½ F_h'' δ², about 3e-8 N for the paper
@@ -107,31 +107,47 @@ pub fn grasp_and_hold(scenario: &Scenario, directions_deg: &[f64]) -> GraspAndHo
     }
 }
 
+impl GraspAndHold {
+    /// The weakest pull direction of `scenario` (this grasp's), as `handrig static` and the
+    /// sweeps search it: the 1° grid bounded by the smallest F_h of the hold curves, unless
+    /// `full_grid` asks for every grid curve to its end. `None` without a grasp.
+    pub fn weakest(
+        &self,
+        scenario: &Scenario,
+        full_grid: bool,
+        progress: &dyn Progress,
+    ) -> Option<WeakestDirection> {
+        let grasp = self.grasp.as_ref().ok()?;
+        let bound = self.hold.as_ref().and_then(|h| h.weakest_bound_n());
+        weakest_direction(
+            &self.model,
+            grasp,
+            &weakest_grid_rad(&scenario.analysis),
+            WEAKEST_ANGLE_TOL_RAD,
+            &HoldOptions::for_scenario(scenario),
+            bound.filter(|_| !full_grid),
+            progress,
+        )
+    }
+}
+
 /// Run the static model on a scenario: grasp, radius search, hold curves, weakest direction.
 pub fn analyse(scenario: &Scenario, req: &StaticRequest) -> StaticAnalysis {
     let directions_deg = req
         .directions_deg
         .clone()
         .unwrap_or_else(|| scenario.pull.directions_deg.clone());
+    let found = grasp_and_hold(scenario, &directions_deg);
+    let weakest = req
+        .weakest
+        .then(|| found.weakest(scenario, req.full_grid, &*req.progress))
+        .flatten();
     let GraspAndHold {
         model,
         grasp,
         radii,
         hold,
-    } = grasp_and_hold(scenario, &directions_deg);
-    let bound = hold.as_ref().and_then(|h| h.weakest_bound_n());
-    let weakest = match &grasp {
-        Ok(g) if req.weakest => weakest_direction(
-            &model,
-            g,
-            &weakest_grid_rad(&scenario.analysis),
-            WEAKEST_ANGLE_TOL_RAD,
-            &HoldOptions::for_scenario(scenario),
-            bound.filter(|_| !req.full_grid),
-            &*req.progress,
-        ),
-        _ => None,
-    };
+    } = found;
     let pinch = grasp
         .as_ref()
         .ok()

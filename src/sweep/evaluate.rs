@@ -6,8 +6,8 @@ use super::Sweep;
 use crate::math::tidy;
 use crate::model::Scenario;
 use crate::progress::Silent;
-use crate::statics::analysis::{grasp_and_hold, GraspAndHold, WEAKEST_ANGLE_TOL_RAD};
-use crate::statics::{weakest_direction, weakest_grid_rad, HoldOptions, NoGrasp};
+use crate::statics::analysis::{grasp_and_hold, GraspAndHold};
+use crate::statics::NoGrasp;
 
 /// What became of a design.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -91,29 +91,18 @@ pub fn evaluate_scenario(
     directions_deg: &[f64],
     weakest: bool,
 ) -> DesignMetrics {
-    let GraspAndHold {
-        model,
-        grasp,
-        radii,
-        hold,
-    } = grasp_and_hold(scenario, directions_deg);
-    let weakest = match &grasp {
-        Ok(g) if weakest => weakest_direction(
-            &model,
-            g,
-            &weakest_grid_rad(&scenario.analysis),
-            WEAKEST_ANGLE_TOL_RAD,
-            &HoldOptions::for_scenario(scenario),
-            hold.as_ref().and_then(|h| h.weakest_bound_n()),
-            &Silent,
-        )
+    let found = grasp_and_hold(scenario, directions_deg);
+    let weakest = weakest
+        .then(|| found.weakest(scenario, false, &Silent))
+        .flatten()
         .map(|w| Weakest {
             angle_deg: tidy(w.angle_rad.to_degrees()),
             f_h_refined_n: w.f_h_refined_n,
             q_hold: w.q_hold,
-        }),
-        _ => None,
-    };
+        });
+    let GraspAndHold {
+        radii, hold, grasp, ..
+    } = found;
     // In mm as `handrig static --json` writes them: binary noise rounded away.
     let mm = |m: f64| tidy(m * 1e3);
     DesignMetrics {
