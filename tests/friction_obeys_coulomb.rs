@@ -73,10 +73,10 @@ fn on_the_stop(mu: f64) -> FrictionSetup {
 #[test]
 fn on_its_joint_stop_the_phalanx_holds_the_object_without_creep() {
     // The issue's hold: below μN the object sticks, drift under 1 µm/s over 10 s, with the
-    // phalanx resting on its joint's lower stop instead of a clamp. Not μ = 0.1: at 0.99 μN
-    // rapier's limit starts to chatter after 2.8 s and the object slides off (README, "On a
-    // joint stop").
-    for mu in [0.3, 0.5, 1.0] {
+    // phalanx resting on its joint's lower stop instead of a clamp. (μ = 0.1 at 0.99 μN slid
+    // off after 2.8 s while the stop was rapier's bare limit, which rattles; README, "On a joint
+    // stop".)
+    for mu in [0.1, 0.3, 0.5, 1.0] {
         let s = on_the_stop(mu);
         for frac in [0.5, 0.9, 0.99] {
             let h = hold(&s, frac * mu * s.normal_force_n, 0.5, 10.0).unwrap();

@@ -78,12 +78,55 @@ fn a_stop_holds_a_joint_whose_balance_lies_beyond_it() {
     h.joints[0].max_rad = 20f64.to_radians();
     h.joints[0].stiffness_nm_per_rad = h.cable_tension_n * h.pulley_radii_m[0] / 60f64.to_radians();
     // A preloaded spring (rest angle −40°, beyond the −10° stop) holds the distal joint open
-    // against the cable: its balance would be at −40° + F_a r_2 / k_2 = −19°. (A stop yields by
-    // about τ h² / I under a torque τ, h the substep: here 0.05 N·m into it, 0.01°.)
+    // against the cable: its balance would be at −40° + F_a r_2 / k_2 = −19°. Each joint is
+    // locked on its stop, on it to the solver's f32 (rapier's bare limit rattles by τ h² / I
+    // under a torque τ, h the substep: 0.05 N·m into it here, 0.01°).
     h.joints[1].rest_angle_rad = -40f64.to_radians();
     h.joints[1].stiffness_nm_per_rad = 0.3;
     let rig = free_fingers(&h, None, 1200);
-    assert_angles_deg(&rig, &[20.0, -10.0], 0.05, "both joints on their stops");
+    assert_angles_deg(&rig, &[20.0, -10.0], 1e-3, "both joints on their stops");
+}
+
+#[test]
+fn the_palms_acceleration_lifts_a_phalanx_off_its_stop_by_dalembert() {
+    // One phalanx per finger, straight on its 0° stop, pressed onto it by a preloaded spring
+    // (τ = k · 0.1 rad, no cable). The palm accelerates along −y at a = J t: in its frame the
+    // phalanx's weight m a at its centre, l/2 out, flexes it. It leaves the stop when
+    // m a l / 2 = τ, and not before: the lock on the stop must count the phalanx's inertia.
+    let (b, t, l) = (30e-3, 8.5e-3, 50e-3);
+    let mut h = Hand::new(b, t, 0.0, vec![l], vec![10e-3]);
+    h.joints[0].stiffness_nm_per_rad = 0.01;
+    h.joints[0].rest_angle_rad = -0.1;
+    let press_nm = 0.01 * 0.1;
+    let spec = RigSpec::default();
+    let mass_kg = spec.density_kg_per_m3 * spec.depth_m * l * 2.0 * t;
+    let a_lift = press_nm / (mass_kg * l / 2.0);
+    let jerk = a_lift; // reached after 1 s
+    let mut rig = RigWorld::new(&h, 0.0325, &spec, Vec2::new(0.0, 1.0), None);
+    rig.set_phalanx_damping(spec.phalanx_damping_per_s);
+    rig.make_palm_kinematic();
+    let dt = spec.time_step();
+    let mut lifted = [None, None];
+    for k in 1..=400 {
+        let t_s = k as f64 * dt;
+        rig.move_palm(Vec2::new(0.0, -jerk * t_s.powi(3) / 6.0));
+        rig.apply_joint_torques();
+        rig.step();
+        for f in 0..2 {
+            if lifted[f].is_none() && rig.angles(f)[0] > 0.002f64.to_radians() {
+                lifted[f] = Some(jerk * t_s);
+            }
+        }
+    }
+    // The lock judges the last step's motion, so the phalanx leaves 2-3 steps late: +1.5 %
+    // here. (rapier's bare limit, which rattles, let go at 0.66 a.)
+    for f in 0..2 {
+        let a = lifted[f].unwrap_or_else(|| panic!("finger {f} never left its stop"));
+        assert!(
+            (a - a_lift).abs() < 0.02 * a_lift,
+            "finger {f} left its stop at a = {a} m/s², d'Alembert: {a_lift} m/s²"
+        );
+    }
 }
 
 #[test]

@@ -3,6 +3,7 @@
 //! handles into it.
 
 use super::drive::Drive;
+use super::stops::Stops;
 use crate::math::Vec2;
 use crate::model::{ContactModel, Hand, RigSpec, Side};
 use rapier2d::prelude::*;
@@ -79,6 +80,8 @@ pub struct RigWorld {
     palm_collider: ColliderHandle,
     /// The one-finger set-up's load cell: the spring along the pull between carriage and object.
     load_cell_spring: Option<LoadCellSpring>,
+    /// The joints' stops, held as locks (`rig::stops`).
+    stops: Stops,
 }
 
 /// The one-finger set-up's load cell: a spring of stiffness k along e_u between the carriage and
@@ -108,6 +111,7 @@ struct Builder<'a> {
     rolling: bool,
     /// The friction coefficients (phalanges, palm) on the object.
     friction: (f32, f32),
+    stops: Stops,
 }
 
 impl<'a> Builder<'a> {
@@ -139,6 +143,7 @@ impl<'a> Builder<'a> {
                 let (mu, palm) = spec.object_friction();
                 (mu as f32, palm as f32)
             },
+            stops: Stops::default(),
         }
     }
 
@@ -248,7 +253,8 @@ impl<'a> Builder<'a> {
                 .local_anchor2(Vector::ZERO)
                 .limits(limits)
                 .contacts_enabled(false);
-            self.world.insert_impulse_joint(prev, body, revolute);
+            let handle = self.world.insert_impulse_joint(prev, body, revolute);
+            self.stops.add(handle, limits, f, j);
             out.push((body, col));
             prev = body;
             anchor = Vector::new(s * l, 0.0);
@@ -368,6 +374,7 @@ impl RigWorld {
             carriage: None,
             palm_collider,
             load_cell_spring: None,
+            stops: b.stops,
         }
     }
 
@@ -691,8 +698,11 @@ impl RigWorld {
         -v2(frame.transform_vector(imp)) / dt_sub
     }
 
-    /// Step the world once.
+    /// Step the world once, the joints on their stops locked there (`rig::stops`).
     pub fn step(&mut self) {
+        let contacts = self.stops.any_locked().then(|| self.contacts().0);
+        self.stops
+            .hold(&mut self.world, &self.phalanges, contacts.as_deref());
         self.world.step();
     }
 }

@@ -2,7 +2,9 @@
 //!
 //! Phalanges are rigid bodies on revolute joints whose limits are the hand's joint stops
 //! ([`Joint`](crate::model::Joint) `min_rad`/`max_rad`, mirrored for the left finger; a start pose
-//! outside them is clamped into them). Before every step each joint j gets the torque
+//! outside them is clamped into them); a joint on a stop is locked there while the stop pushes
+//! (`stops`: rapier's bare limit rattles, and a rattling stop lets a frictional grasp creep).
+//! Before every step each joint j gets the torque
 //! τ_j = r_j T + k_j (θ_0,j − θ_j) from the current relative joint angles ([`drive`]): the return
 //! spring, and the cable at tension T — F_a for the constant-force actuator; for an elastic or
 //! locked actuator F_a until the grasp has settled, then T = max(0, F_a − k (Σ r_j θ_j − s_0)) from
@@ -26,6 +28,7 @@
 //! |---|---|
 //! | [`build`] | the rapier world from a hand: bodies, joints and stops, colliders, carriage, load cell |
 //! | [`drive`] | the joint torques each step: the cable law and the return springs |
+//! | `stops` | the joint stops held as locks, released when the stop would pull |
 //! | [`daq`] | the load cell's sample averaging and the contact hysteresis |
 //! | [`friction`] | closed-form checks of the Coulomb friction: drag, stick, slip |
 //! | [`pull`] | the pull test's stages: grasp → attach → pull, then snap and peak |
@@ -39,6 +42,7 @@ pub mod drive;
 pub mod friction;
 pub mod pull;
 pub mod repeat;
+mod stops;
 
 pub use accelerate::{run_accelerate, AccelerateEnd, AccelerateRun, AccelerateSetup, PalmState};
 pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
