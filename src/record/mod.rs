@@ -131,6 +131,9 @@ pub trait Recorder: SampleSink {
     fn static_curve(&mut self, curve: &HoldCurve, speed_m_per_s: f64) -> std::io::Result<()>;
     /// The rig's contact events.
     fn events(&mut self, events: &[ContactEvent]) -> std::io::Result<()>;
+    /// Start finishing, for a recorder whose own threads write: the others finish meanwhile.
+    /// Errors wait for [`Recorder::finish`].
+    fn begin_finish(&mut self, _outcome: &Outcome) {}
     /// Finish and publish; `None` when nothing was written.
     fn finish(self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError>;
 }
@@ -239,8 +242,12 @@ impl Recorders {
         self.0.iter_mut().try_for_each(|r| r.events(events))
     }
 
-    /// Finish every recorder, in order; the published files.
-    pub fn finish(self, outcome: &Outcome) -> Result<Vec<Published>, RecordError> {
+    /// Finish every recorder, in order (after letting those with threads begin); the published
+    /// files.
+    pub fn finish(mut self, outcome: &Outcome) -> Result<Vec<Published>, RecordError> {
+        for r in &mut self.0 {
+            r.begin_finish(outcome);
+        }
         let mut out = Vec::new();
         for r in self.0 {
             out.extend(r.finish(outcome)?);

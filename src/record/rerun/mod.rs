@@ -4,7 +4,8 @@
 //!
 //! - `rig/palm` (static), `rig/phalanges/L1..`, `rig/disc`, `rig/carriage`, `rig/contacts`,
 //!   `rig/contact_forces` (arrows, [`ARROW_MM_PER_N`]), `rig/pull` (the pull direction), in mm with y up
-//!   (logged as −y: Rerun's 2D views point y down);
+//!   (logged as −y: Rerun's 2D views point y down), a frame whenever something in the view
+//!   moved by more than [`columns::SCENE_TOLERANCE_MM`] (or its contacts changed);
 //! - `plots/force/rig` and `plots/force/static` (the load cell and the static model's force at
 //!   the same displacement, one plot), `plots/contacts/L1..` (per-phalanx contact forces, like the
 //!   paper's Fig. 8), `plots/cable/L` and `plots/cable/R` (each finger's cable tension, N),
@@ -190,6 +191,8 @@ pub struct RrdRecorder {
     static_curve: Option<HoldCurve>,
     /// The file's samples, sent as columns when it is finished.
     columns: Columns,
+    /// Whether the last data went out ([`Recorder::begin_finish`]), and how.
+    last_data_sent: Option<Result<(), RecordError>>,
 }
 
 impl RrdRecorder {
@@ -239,6 +242,7 @@ impl RrdRecorder {
             angle_rad,
             static_curve: None,
             columns: Columns::default(),
+            last_data_sent: None,
         };
         for rec in &r.streams {
             rec.set_log_time_enabled(false);
@@ -451,6 +455,31 @@ impl RrdRecorder {
         Ok(())
     }
 
+    /// The last samples, the replay range and `meta/status`, flushed without waiting.
+    fn send_last(&mut self, outcome: &Outcome) -> Result<(), RecordError> {
+        let (radius_mm, pull) = self.radius_and_pull();
+        self.columns.keep_last_frame();
+        self.columns
+            .send(&self.streams[0], radius_mm, pull)
+            .map_err(|e| rr_err(&self.tmp, e))?;
+        let replay = replay_range_um(outcome, self.columns.last_u_um());
+        for rec in &self.streams {
+            if let Some(range) = replay {
+                send_blueprint(rec, blueprint(Some(range))).map_err(|e| rr_err(&self.tmp, e))?;
+            }
+            rec.log_static(
+                "meta/status",
+                &TextDocument::new(format!(
+                    "complete = {}\n{}",
+                    outcome.complete, outcome.status
+                )),
+            )
+            .map_err(|e| rr_err(&self.tmp, e))?;
+            rec.flush_async().map_err(|e| rr_err(&self.tmp, e))?;
+        }
+        Ok(())
+    }
+
     /// The disc's radius (view mm) and the pull arrow (view mm) of the rig view.
     fn radius_and_pull(&self) -> (f32, [f32; 2]) {
         let pull = [
@@ -473,25 +502,21 @@ impl Recorder for RrdRecorder {
         Ok(())
     }
 
+    /// Send the last samples and `meta/status`, and let the recording's threads write them while
+    /// the other recorders finish.
+    fn begin_finish(&mut self, outcome: &Outcome) {
+        if self.last_data_sent.is_none() {
+            self.last_data_sent = Some(self.send_last(outcome));
+        }
+    }
+
     /// `meta/status` says whether the recording is complete, and why.
     fn finish(mut self: Box<Self>, outcome: &Outcome) -> Result<Option<Published>, RecordError> {
-        let (radius_mm, pull) = self.radius_and_pull();
-        self.columns
-            .send(&self.streams[0], radius_mm, pull)
-            .map_err(|e| rr_err(&self.tmp, e))?;
-        let replay = replay_range_um(outcome, self.columns.last_u_um());
+        self.begin_finish(outcome);
+        if let Some(Err(e)) = self.last_data_sent.take() {
+            return Err(e);
+        }
         for rec in &self.streams {
-            if let Some(range) = replay {
-                send_blueprint(rec, blueprint(Some(range))).map_err(|e| rr_err(&self.tmp, e))?;
-            }
-            rec.log_static(
-                "meta/status",
-                &TextDocument::new(format!(
-                    "complete = {}\n{}",
-                    outcome.complete, outcome.status
-                )),
-            )
-            .map_err(|e| rr_err(&self.tmp, e))?;
             rec.flush_blocking().map_err(|e| rr_err(&self.tmp, e))?;
         }
         let RrdRecorder {
