@@ -5,7 +5,7 @@
 //! - `rig/palm` (static), `rig/phalanges/L1..`, `rig/disc`, `rig/carriage`, `rig/contacts`,
 //!   `rig/contact_forces` (arrows, [`ARROW_MM_PER_N`]), `rig/pull` (the pull direction), in mm with y up
 //!   (logged as −y: Rerun's 2D views point y down), a frame whenever something in the view
-//!   moved by more than [`columns::SCENE_TOLERANCE_MM`] (or its contacts changed);
+//!   moved by more than 0.1 mm (or its contacts changed);
 //! - `plots/force/rig` and `plots/force/static` (the load cell and the static model's force at
 //!   the same displacement, one plot), `plots/contacts/L1..` (per-phalanx contact forces, like the
 //!   paper's Fig. 8), `plots/cable/L` and `plots/cable/R` (each finger's cable tension, N),
