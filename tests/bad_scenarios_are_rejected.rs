@@ -9,7 +9,7 @@ use std::process::Command;
 use common::two_phalanx_with as replace;
 
 fn write(name: &str, text: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("handrig-bad-{}", std::process::id()));
+    let dir = common::own_dir("bad");
     common::write_scenario(&dir, name, text)
 }
 

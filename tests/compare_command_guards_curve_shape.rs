@@ -7,9 +7,7 @@ use common::handrig;
 use std::path::PathBuf;
 
 fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("handrig-compare-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::own_dir("compare")
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! Fig. 7's stable grasp and saddle agree with the static model's own solutions to 0.5 mm; the
 //! trajectories drawn are the hold curves' own paths.
 
+mod common;
+
 use handrig::figures::{figure_data, write_figures, FigureRequest, HEIGHT, WIDTH};
 use handrig::statics::field::{field_axis_saddle, field_minimum, pinch_equilibrium};
 use handrig::statics::grasp::find_grasp;
@@ -12,10 +14,8 @@ use std::process::Command;
 
 #[test]
 fn every_figure_is_written_and_not_blank() {
-    let dir = std::env::temp_dir().join(format!("handrig-figs-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::fresh_dir("figs");
     let measured = dir.join("measured.csv");
-    std::fs::create_dir_all(&dir).unwrap();
     std::fs::write(
         &measured,
         "y_mm,force_n\n74.0,0.0\n77.0,1.5\n90.0,1.0\n130.0,0.2\n",

@@ -1,6 +1,8 @@
 //! Ctrl-C (SIGINT) or SIGTERM during a pull: the MCAP recording is finished with the data so far,
 //! marked incomplete, and handrig exits non-zero (130).
 
+mod common;
+
 use foxglove::messages::{FrameTransforms, SceneUpdate};
 use foxglove::Decode;
 use handrig::record::mcap::{read_recording, LOAD_CELL, SCENE, SCENE_CONTACTS, TRANSFORMS};
@@ -9,9 +11,7 @@ use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 fn interrupt_with(signal: &str) {
-    let dir = std::env::temp_dir().join(format!("handrig-sig-{signal}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir(&format!("sig-{signal}"));
     // A slow pull (0.05 mm/s): minutes of wall time if left alone.
     let text = include_str!("../scenarios/two_phalanx.toml").replace(
         "speed_mm_per_s = 1.76",

@@ -5,6 +5,8 @@
 //! load-cell stiffness is a located error; repeats are deterministic for a seed and differ
 //! across seeds; the two-finger path is the other tests' (unchanged golden numbers).
 
+mod common;
+
 use handrig::model::{ContactModel, RigSetup, Side};
 use handrig::pulltest::{PullRequest, PullResult, PullTest};
 use handrig::rig::RigWorld;
@@ -241,8 +243,7 @@ fn repeats_are_the_same_for_a_seed_and_differ_across_seeds() {
 
 #[test]
 fn pull_prints_the_repeats_and_records_each_one() {
-    let dir = std::env::temp_dir().join(format!("handrig-onefinger-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = common::fresh_dir("onefinger");
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_handrig"))
         .args([
             "pull",

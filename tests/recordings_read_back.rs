@@ -31,8 +31,8 @@ fn pull(scenario: &Path, out: &Path, extra: &[&str]) -> Value {
 }
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("handrig-rec-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
+    let d = common::fresh_dir(&format!("rec-{name}"));
+    let _ = std::fs::remove_dir(&d);
     d
 }
 

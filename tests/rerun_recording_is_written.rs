@@ -12,7 +12,7 @@ use std::process::Command;
 fn out_dir() -> PathBuf {
     match std::env::var_os("HANDRIG_RRD_OUT") {
         Some(d) => PathBuf::from(d),
-        None => std::env::temp_dir().join(format!("handrig-rrd-{}", std::process::id())),
+        None => common::own_dir("rrd"),
     }
 }
 
@@ -54,8 +54,7 @@ fn a_pull_writes_a_finished_rerun_recording() {
 
 #[test]
 fn spawn_without_a_viewer_says_how_to_install_one() {
-    let dir = std::env::temp_dir().join(format!("handrig-spawn-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("spawn");
     let out = Command::new(env!("CARGO_BIN_EXE_handrig"))
         .args(["pull", "--direction", "90", "--spawn", "--out"])
         .arg(&dir)

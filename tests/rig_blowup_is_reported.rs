@@ -1,14 +1,14 @@
 //! A simulation that blows up stops with a message naming the scenario, the time and the
 //! quantity, exits non-zero, and keeps the recording so far, marked incomplete.
 
+mod common;
+
 use handrig::record::mcap::{read_recording, STATIC_CURVE};
 use std::process::Command;
 
 #[test]
 fn a_runaway_simulation_is_stopped_and_its_recording_kept() {
-    let dir = std::env::temp_dir().join(format!("handrig-blowup-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = common::fresh_dir("blowup");
     // A cable tension no finger could take: the phalanges run away.
     let text = include_str!("../scenarios/two_phalanx.toml")
         .replace("cable_tension_n = 22.0", "cable_tension_n = 1.0e5");

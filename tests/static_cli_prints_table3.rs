@@ -63,7 +63,7 @@ fn directions_can_be_chosen_on_the_command_line() {
 
 #[test]
 fn the_table_shows_the_paper_rows_and_csv_curves_are_written() {
-    let dir = std::env::temp_dir().join(format!("handrig-csv-{}", std::process::id()));
+    let dir = common::fresh_dir("csv");
     let (ok, out, err) = handrig(&[
         "static",
         "scenarios/three_phalanx.toml",

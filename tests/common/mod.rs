@@ -33,6 +33,15 @@ pub fn handrig_ok(args: &[&str]) -> (bool, String, String) {
 /// removed first, so that runs do not pile up recordings in the temporary folder: the last run's
 /// stay for a look after a failure.
 pub fn fresh_dir(tag: &str) -> PathBuf {
+    let d = own_dir(tag);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("a temporary folder");
+    d
+}
+
+/// This test process's folder `handrig-<tag>-<pid>`, created if needed and kept as it is (for
+/// tests of one process that share it), after removing the folders earlier processes left.
+pub fn own_dir(tag: &str) -> PathBuf {
     let tmp = std::env::temp_dir();
     let prefix = format!("handrig-{tag}-");
     if Path::new("/proc/self").exists() {
@@ -47,7 +56,6 @@ pub fn fresh_dir(tag: &str) -> PathBuf {
         }
     }
     let d = tmp.join(format!("{prefix}{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("a temporary folder");
     d
 }
