@@ -230,6 +230,16 @@ pub enum NoFingerEquilibrium {
 /// Tolerance on the relative feasibility margins (Eqs. 7-10, 15).
 pub const FEASIBILITY_TOL: f64 = 1e-10;
 
+/// Newton steps of a finger solve from a given seed (damped Newton, forward-difference Jacobian).
+const MAX_NEWTON_ITERATIONS: usize = 60;
+
+/// Newton steps of a start of the cold search's seed grid (two or more free joints). Each of its
+/// roots is reached from about seven of the 64 starts; three of four starts reach none and used
+/// to spend the whole budget (86 % of a three-phalanx sweep's finger evaluations were the grid,
+/// 87 % of those the starts that reached nothing). Measured over the three-phalanx ratio family
+/// (1456 cold searches): with 10 steps or more no search chose another root or lost one.
+const SEED_GRID_ITERATIONS: usize = 12;
+
 /// The finger equilibrium solver for one hand and one object radius.
 #[derive(Clone, Debug)]
 pub struct FingerSolver {
@@ -760,6 +770,17 @@ impl FingerSolver {
         mode: Mode,
         seed: &[f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
+        self.solve_mode_within(c, mode, seed, MAX_NEWTON_ITERATIONS)
+    }
+
+    /// [`FingerSolver::solve_mode`] within `iterations` Newton steps.
+    fn solve_mode_within(
+        &self,
+        c: Vec2,
+        mode: Mode,
+        seed: &[f64; MAX_PHALANGES],
+        iterations: usize,
+    ) -> Option<FingerConfig> {
         let (free, m) = self.unknowns(mode);
         let free = &free[..m];
         let mut res = [0.0; MAX_PHALANGES];
@@ -786,7 +807,7 @@ impl FingerSolver {
         let mut r1 = [0.0; MAX_PHALANGES];
         let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
         let mut dx = [0.0; MAX_PHALANGES];
-        for _ in 0..60 {
+        for _ in 0..iterations {
             if bufs[cur].cfg.residual < 1e-13 {
                 return Some(done(&mut bufs[cur]));
             }
@@ -964,7 +985,7 @@ impl FingerSolver {
                 rem /= per;
                 theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
             }
-            let Some(cfg) = self.solve_mode(c, mode, &theta) else {
+            let Some(cfg) = self.solve_mode_within(c, mode, &theta, SEED_GRID_ITERATIONS) else {
                 continue;
             };
             let dup = out.iter().any(|o| {
