@@ -25,7 +25,7 @@ const FLOOR_BIT: u32 = 1 << 27;
 /// The radius of a fingertip's point (m): small against the phalanges, large against f32.
 const TIP_RADIUS_M: f32 = 1e-4;
 
-fn v2(v: Vector) -> Vec2 {
+pub(super) fn v2(v: Vector) -> Vec2 {
     Vec2::new(v.x as f64, v.y as f64)
 }
 

@@ -21,7 +21,7 @@
 //!   target moves by half of the joint's error (within [`MAX_TARGET_SHIFT_RAD`] of the stop), so
 //!   the joint sits on the stop (measured within 1e-4°).
 
-use super::build::PhalanxContact;
+use super::build::{v2, PhalanxContact};
 use crate::math::Vec2;
 use rapier2d::prelude::*;
 
@@ -62,16 +62,9 @@ struct Lock {
 #[derive(Clone, Debug, Default)]
 pub(super) struct Stops {
     stops: Vec<Stop>,
-    /// `[finger][phalanx]`: the linear (m/s) and angular (rad/s) velocity at the last step.
+    /// `[finger][phalanx]`: the linear (m/s) and angular (rad/s) velocity before the last step,
+    /// kept while a joint is locked (its release needs the phalanges' accelerations).
     velocities: Vec<Vec<(Vec2, f64)>>,
-}
-
-fn v2(v: Vector) -> Vec2 {
-    Vec2::new(v.x as f64, v.y as f64)
-}
-
-fn cross(a: Vec2, b: Vec2) -> f64 {
-    a.x * b.y - a.y * b.x
 }
 
 /// Angle of `body2` relative to `body1` (rad, wrapped to ±π).
@@ -158,16 +151,19 @@ impl Stops {
                 set_lock(world, stop, next);
             }
         }
-        self.velocities = phalanges
-            .iter()
-            .map(|finger| {
+        self.velocities.resize_with(phalanges.len(), Vec::new);
+        let locked = self.any_locked();
+        for (kept, finger) in self.velocities.iter_mut().zip(phalanges) {
+            kept.clear();
+            if locked {
                 let b = &world.bodies;
-                finger
-                    .iter()
-                    .map(|&h| (v2(b[h].linvel()), b[h].angvel() as f64))
-                    .collect()
-            })
-            .collect();
+                kept.extend(
+                    finger
+                        .iter()
+                        .map(|&h| (v2(b[h].linvel()), b[h].angvel() as f64)),
+                );
+            }
+        }
     }
 
     /// M_s, the stop's reaction moment (N·m, counter-clockwise) on the phalanges `chain` beyond
@@ -191,11 +187,11 @@ impl Stops {
             let (v, w) = (v2(b.linvel()), b.angvel() as f64);
             if let Some(&(v0, w0)) = last.and_then(|l| l.get(stop.phalanx + i)) {
                 let r = v2(b.center_of_mass()) - joint_at;
-                m_s += cross(r, m * (v - v0) / dt) + inertia * (w - w0) / dt;
+                m_s += r.perp(&(m * (v - v0) / dt)) + inertia * (w - w0) / dt;
             }
             m_s -= b.user_torque() as f64 - b.angular_damping() as f64 * inertia * w;
             if let Some(c) = contacts.and_then(|c| c.get(i)).filter(|c| c.force_n > 0.0) {
-                m_s -= cross(c.point - joint_at, -c.force);
+                m_s -= (c.point - joint_at).perp(&-c.force);
             }
         }
         m_s
