@@ -25,17 +25,25 @@ fn scenario(name: &str) -> Scenario {
     Scenario::from_file(Path::new(&format!("scenarios/{name}.toml"))).unwrap()
 }
 
+/// The scenario's pull directions (rad).
+fn directions_rad(s: &Scenario) -> Vec<f64> {
+    s.pull
+        .directions_deg
+        .iter()
+        .map(|d| d.to_radians())
+        .collect()
+}
+
 fn table3(s: &Scenario) -> (f64, f64) {
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let g = find_grasp(&model).unwrap();
     let r = radius_search(&s.hand, s.object_radius_m, s.analysis.radius_step_m);
-    let dirs: Vec<f64> = s
-        .pull
-        .directions_deg
-        .iter()
-        .map(|d| d.to_radians())
-        .collect();
-    let h = hold_summary(&model, &g, &dirs, &HoldOptions::for_scenario(s));
+    let h = hold_summary(
+        &model,
+        &g,
+        &directions_rad(s),
+        &HoldOptions::for_scenario(s),
+    );
     (r.q_grasp, h.q_hold)
 }
 
@@ -97,13 +105,7 @@ fn benches(c: &mut Criterion) {
         let grid = weakest_grid_rad(&s.analysis);
         let opts = HoldOptions::for_scenario(s);
         // The bound `handrig static` gives the grid: the smallest F_h of the scenario's directions.
-        let rad: Vec<f64> = s
-            .pull
-            .directions_deg
-            .iter()
-            .map(|d| d.to_radians())
-            .collect();
-        let bound = hold_summary(&model, &g, &rad, &opts).weakest_bound_n();
+        let bound = hold_summary(&model, &g, &directions_rad(s), &opts).weakest_bound_n();
         group.bench_function(s.name.as_str(), |b| {
             b.iter(|| {
                 weakest_direction(
