@@ -10,10 +10,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use handrig::progress::Silent;
-use handrig::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
+use handrig::statics::analysis::grasp_and_hold;
 use handrig::statics::grasp::{find_grasp, radius_search};
-use handrig::statics::hold::{hold_summary, weakest_direction};
-use handrig::statics::{weakest_grid_rad, HoldOptions};
+use handrig::statics::hold::hold_summary;
+use handrig::statics::HoldOptions;
 use handrig::statics::{Policy, StaticModel};
 use handrig::Scenario;
 use handrig::Vec2;
@@ -25,25 +25,17 @@ fn scenario(name: &str) -> Scenario {
     Scenario::from_file(Path::new(&format!("scenarios/{name}.toml"))).unwrap()
 }
 
-/// The scenario's pull directions (rad).
-fn directions_rad(s: &Scenario) -> Vec<f64> {
-    s.pull
-        .directions_deg
-        .iter()
-        .map(|d| d.to_radians())
-        .collect()
-}
-
 fn table3(s: &Scenario) -> (f64, f64) {
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let g = find_grasp(&model).unwrap();
     let r = radius_search(&s.hand, s.object_radius_m, s.analysis.radius_step_m);
-    let h = hold_summary(
-        &model,
-        &g,
-        &directions_rad(s),
-        &HoldOptions::for_scenario(s),
-    );
+    let dirs: Vec<f64> = s
+        .pull
+        .directions_deg
+        .iter()
+        .map(|d| d.to_radians())
+        .collect();
+    let h = hold_summary(&model, &g, &dirs, &HoldOptions::for_scenario(s));
     (r.q_grasp, h.q_hold)
 }
 
@@ -100,25 +92,10 @@ fn benches(c: &mut Criterion) {
         .sample_size(10)
         .measurement_time(Duration::from_secs(8));
     for s in [&two, &three] {
-        let model = StaticModel::new(&s.hand, s.object_radius_m);
-        let g = find_grasp(&model).unwrap();
-        let grid = weakest_grid_rad(&s.analysis);
-        let opts = HoldOptions::for_scenario(s);
-        // The bound `handrig static` gives the grid: the smallest F_h of the scenario's directions.
-        let bound = hold_summary(&model, &g, &directions_rad(s), &opts).weakest_bound_n();
+        // The search `handrig static` runs: its grid bounded by the scenario directions' F_h.
+        let found = grasp_and_hold(s, &s.pull.directions_deg);
         group.bench_function(s.name.as_str(), |b| {
-            b.iter(|| {
-                weakest_direction(
-                    &model,
-                    &g,
-                    &grid,
-                    WEAKEST_ANGLE_TOL_RAD,
-                    &opts,
-                    bound,
-                    &Silent,
-                )
-                .unwrap()
-            })
+            b.iter(|| found.weakest(s, false, &Silent).unwrap())
         });
     }
     group.finish();
