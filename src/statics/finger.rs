@@ -240,6 +240,90 @@ const MAX_NEWTON_ITERATIONS: usize = 60;
 /// (1456 cold searches): with 10 steps or more no search chose another root or lost one.
 const SEED_GRID_ITERATIONS: usize = 12;
 
+/// A start of the seed grid is given up when its residual norm Σ r² has fallen by less than this
+/// factor over its last two Newton steps: a stalled start (at a local minimum of Σ r² that is not
+/// a root, or against the edge of the valid range), which in the three-phalanx ratio family used
+/// to spend its whole budget or end in an exhausted line search.
+const SEED_GRID_STALL: f64 = 0.9;
+
+/// A root of the seed grid is solved once more from its angles rounded to multiples of this (rad),
+/// so that its last bits do not depend on which start reached it first: finer than the grid's
+/// duplicate test (10⁻⁷ rad), so distinct roots stay distinct.
+const SEED_GRID_ROUNDING_RAD: f64 = 1.0 / (1u32 << 24) as f64;
+
+/// How far a damped Newton solve goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Budget {
+    /// [`MAX_NEWTON_ITERATIONS`] steps, from a seed near the solution.
+    Seeded,
+    /// A start of the seed grid: [`SEED_GRID_ITERATIONS`] steps, given up when it stalls
+    /// ([`SEED_GRID_STALL`]) or a free angle leaves (−π, π] (its root there would be an in-range
+    /// configuration's angles plus a turn, which the grid's in-range starts reach).
+    GridStart,
+}
+
+impl Budget {
+    /// The most Newton steps.
+    fn iterations(self) -> usize {
+        match self {
+            Budget::Seeded => MAX_NEWTON_ITERATIONS,
+            Budget::GridStart => SEED_GRID_ITERATIONS,
+        }
+    }
+}
+
+/// A grid start's test for giving up ([`Budget::GridStart`]): Σ r² after its last two steps.
+struct GiveUp {
+    budget: Budget,
+    f_hist: [f64; 2],
+}
+
+impl GiveUp {
+    fn new(budget: Budget) -> GiveUp {
+        GiveUp {
+            budget,
+            f_hist: [f64::INFINITY; 2],
+        }
+    }
+
+    /// Whether to stop after step `it`, which left Σ r² = `f0` and the free angles `x[free]`.
+    fn now(&mut self, it: usize, f0: f64, x: &[f64; MAX_PHALANGES], free: &[usize]) -> bool {
+        if self.budget != Budget::GridStart {
+            return false;
+        }
+        let stalled = f0 > SEED_GRID_STALL * self.f_hist[it % 2];
+        let turned = free.iter().any(|&j| x[j].abs() > std::f64::consts::PI);
+        self.f_hist[it % 2] = f0;
+        stalled || turned
+    }
+}
+
+/// How the cold search seeds a contact set with two or more free joints: `starts` starts on a
+/// regular grid over the free angles, each solved within `budget`.
+#[derive(Clone, Copy, Debug)]
+struct SeedGrid {
+    starts: usize,
+    budget: Budget,
+    /// The grid, and the one-joint scan of a stopped mode, cover each free joint's range between its stops
+    /// ([`FingerSolver::search_range`]) instead of nearly a whole turn: a root beyond a stop
+    /// settles onto it, and the stopped modes are searched as such ([`FingerSolver::cold_stops`]).
+    within_stops: bool,
+}
+
+/// At most this many free joints are put on a stop in the cold search's stopped modes
+/// ([`FingerSolver::cold_stops`]).
+const COLD_STOPPED_JOINTS: usize = 2;
+
+/// The cold search's seed grid.
+const SEED_GRID: SeedGrid = SeedGrid {
+    starts: 16,
+    budget: Budget::GridStart,
+    within_stops: true,
+};
+
+/// How far beyond a joint's stops the cold search's scan and grid reach (rad): 2°.
+const SEARCH_BEYOND_STOPS_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
+
 /// The finger equilibrium solver for one hand and one object radius.
 #[derive(Clone, Debug)]
 pub struct FingerSolver {
@@ -770,16 +854,16 @@ impl FingerSolver {
         mode: Mode,
         seed: &[f64; MAX_PHALANGES],
     ) -> Option<FingerConfig> {
-        self.solve_mode_within(c, mode, seed, MAX_NEWTON_ITERATIONS)
+        self.solve_mode_within(c, mode, seed, Budget::Seeded)
     }
 
-    /// [`FingerSolver::solve_mode`] within `iterations` Newton steps.
+    /// [`FingerSolver::solve_mode`] within `budget`.
     fn solve_mode_within(
         &self,
         c: Vec2,
         mode: Mode,
         seed: &[f64; MAX_PHALANGES],
-        iterations: usize,
+        budget: Budget,
     ) -> Option<FingerConfig> {
         let (free, m) = self.unknowns(mode);
         let free = &free[..m];
@@ -807,7 +891,8 @@ impl FingerSolver {
         let mut r1 = [0.0; MAX_PHALANGES];
         let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
         let mut dx = [0.0; MAX_PHALANGES];
-        for _ in 0..iterations {
+        let mut give_up = GiveUp::new(budget);
+        for it in 0..budget.iterations() {
             if bufs[cur].cfg.residual < 1e-13 {
                 return Some(done(&mut bufs[cur]));
             }
@@ -845,6 +930,9 @@ impl FingerSolver {
                 alpha *= 0.5;
             }
             if !accepted {
+                break;
+            }
+            if give_up.now(it, f0, &x, free) {
                 break;
             }
         }
@@ -899,9 +987,8 @@ impl FingerSolver {
 
     /// All solutions of contact set `set` found without a starting guess: a scan plus Brent for
     /// one free joint, Newton from a grid of seeds for more.
-    fn cold_solutions(&self, c: Vec2, mode: Mode, out: &mut Vec<FingerConfig>) {
-        let set = mode.set;
-        let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
+    fn cold_solutions(&self, c: Vec2, mode: Mode, grid: SeedGrid, out: &mut Vec<FingerConfig>) {
+        let free: Vec<usize> = (0..self.n).filter(|&j| mode.unknown(j)).collect();
         match free.len() {
             0 => {
                 let mut res = [0.0; MAX_PHALANGES];
@@ -910,18 +997,33 @@ impl FingerSolver {
                     out.push(cfg);
                 }
             }
-            1 => self.scan_one_free(c, mode, free[0], out),
-            _ => self.seed_grid(c, mode, &free, out),
+            1 => self.scan_one_free(c, mode, free[0], grid, out),
+            _ => self.seed_grid(c, mode, &free, grid, out),
         }
     }
 
     /// One free joint `k`: scan its angle, bracket the sign changes of its torque residual
     /// (including those between a valid sample and the edge of the valid range, where a touching
     /// phalanx stops reaching the object), then refine each by Brent.
-    fn scan_one_free(&self, c: Vec2, mode: Mode, k: usize, out: &mut Vec<FingerConfig>) {
-        let steps = 144;
-        let lo = -std::f64::consts::PI * 0.98;
-        let hi = std::f64::consts::PI * 0.98;
+    fn scan_one_free(
+        &self,
+        c: Vec2,
+        mode: Mode,
+        k: usize,
+        grid: SeedGrid,
+        out: &mut Vec<FingerConfig>,
+    ) {
+        // A mode without stops is scanned over nearly the whole turn, as before the stopped modes
+        // were searched: restricted to the joint's range, the fingertip corner's equilibria,
+        // which come in pairs closer than the samples, are caught at other radii (README,
+        // "Speed"). A stopped mode is scanned within the stops.
+        let turn = std::f64::consts::PI * 0.98;
+        let (lo, hi) = match mode.stops == Stops::NONE {
+            true => (-turn, turn),
+            false => self.search_range(k, grid, turn),
+        };
+        // 144 samples over the whole turn (2.45° apart), as densely over a joint's range.
+        let steps = ((144.0 * (hi - lo) / (2.0 * turn)).ceil() as usize).max(8);
         let mut r2 = [0.0; MAX_PHALANGES];
         let mut th2 = [0.0; MAX_PHALANGES];
         // One scratch configuration for every sample (the mode is fixed, so each evaluation
@@ -970,29 +1072,43 @@ impl FingerSolver {
     }
 
     /// Several free joints: Newton from a grid of seeds over their angles, duplicates dropped.
-    fn seed_grid(&self, c: Vec2, mode: Mode, free: &[usize], out: &mut Vec<FingerConfig>) {
+    fn seed_grid(
+        &self,
+        c: Vec2,
+        mode: Mode,
+        free: &[usize],
+        grid: SeedGrid,
+        out: &mut Vec<FingerConfig>,
+    ) {
         let set = mode.set;
         let m = free.len();
-        let per = ((64f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 8);
+        let per = ((grid.starts as f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 16);
         let total = per.pow(m as u32);
-        let lo = -std::f64::consts::PI * 0.9;
-        let hi = std::f64::consts::PI * 0.9;
         let mut theta = [0.0; MAX_PHALANGES];
         for idx in 0..total {
             let mut rem = idx;
             for &k in free {
                 let i = rem % per;
                 rem /= per;
+                let (lo, hi) = self.search_range(k, grid, std::f64::consts::PI * 0.9);
                 theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
             }
-            let Some(cfg) = self.solve_mode_within(c, mode, &theta, SEED_GRID_ITERATIONS) else {
+            let Some(cfg) = self.solve_mode_within(c, mode, &theta, grid.budget) else {
                 continue;
             };
             let dup = out.iter().any(|o| {
-                o.set == set && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
+                o.set == set
+                    && o.stops == mode.stops
+                    && (0..self.n).all(|j| (o.theta[j] - cfg.theta[j]).abs() < 1e-7)
             });
             if !dup {
-                out.push(cfg);
+                // The root as every start that reaches it would give it: solved again from its
+                // rounded angles ([`SEED_GRID_ROUNDING_RAD`]).
+                let mut x = [0.0; MAX_PHALANGES];
+                for &k in free {
+                    x[k] = (cfg.theta[k] / SEED_GRID_ROUNDING_RAD).round() * SEED_GRID_ROUNDING_RAD;
+                }
+                out.push(self.solve_mode(c, mode, &x).unwrap_or(cfg));
             }
         }
     }
@@ -1171,19 +1287,66 @@ impl FingerSolver {
             (Policy::Continue, Some(_)) => false,
         };
         if cold {
-            let mut found = Vec::new();
-            for set in self.contact_sets() {
-                for mode in self.modes(set, Stops::NONE) {
-                    self.cold_solutions(c, mode, &mut found);
-                }
-            }
-            candidates.extend(
-                found
-                    .into_iter()
-                    .filter_map(|cfg| self.settle_stops(c, cfg)),
-            );
+            self.cold_candidates(c, SEED_GRID, &mut candidates);
         }
         self.choose(candidates, hint, policy)
+    }
+
+    /// The cold search: every contact set's solutions found without a starting guess
+    /// ([`Self::cold_solutions`]), their stops settled, appended to `out`.
+    fn cold_candidates(&self, c: Vec2, grid: SeedGrid, out: &mut Vec<FingerConfig>) {
+        let mut found = Vec::new();
+        for set in self.contact_sets() {
+            for stops in self.cold_stops(set) {
+                for mode in self.modes(set, stops) {
+                    self.cold_solutions(c, mode, grid, &mut found);
+                }
+            }
+        }
+        out.extend(
+            found
+                .into_iter()
+                .filter_map(|cfg| self.settle_stops(c, cfg)),
+        );
+    }
+
+    /// The angles of joint `k` the cold search covers: (−`turn`, `turn`), or with
+    /// `grid.within_stops` the joint's range between its stops, [`SEARCH_BEYOND_STOPS_RAD`]
+    /// wider on each side, within it.
+    fn search_range(&self, k: usize, grid: SeedGrid, turn: f64) -> (f64, f64) {
+        let joint = &self.joints[k];
+        if !grid.within_stops {
+            return (-turn, turn);
+        }
+        (
+            (joint.min_rad - SEARCH_BEYOND_STOPS_RAD).max(-turn),
+            (joint.max_rad + SEARCH_BEYOND_STOPS_RAD).min(turn),
+        )
+    }
+
+    /// The joints on stops the cold search tries for contact set `set`: none first, then every
+    /// way to put up to [`COLD_STOPPED_JOINTS`] of the free joints on their lower or upper stop.
+    /// An equilibrium held by a stop need not continue one past it, so the stopped modes are
+    /// solved as such (each stop fixes an angle: fewer unknowns, a cheaper search), not only
+    /// reached by settling a root found beyond a stop.
+    fn cold_stops(&self, set: ContactSet) -> impl Iterator<Item = Stops> {
+        let free: Vec<usize> = (0..self.n).filter(|&j| !set.contains(j)).collect();
+        let count = 3usize.pow(free.len() as u32);
+        (0..count).filter_map(move |mut a| {
+            let mut stops = Stops::NONE;
+            let mut on = 0;
+            for &j in &free {
+                let digit = a % 3;
+                a /= 3;
+                match digit {
+                    1 => stops.at_min.0 |= 1 << j,
+                    2 => stops.at_max.0 |= 1 << j,
+                    _ => {}
+                }
+                on += (digit != 0) as usize;
+            }
+            (on <= COLD_STOPPED_JOINTS).then_some(stops)
+        })
     }
 
     /// The best feasible candidate by `policy`.
@@ -1412,5 +1575,87 @@ mod tests {
             });
         }
         assert!(checked > 100, "only {checked} columns were checked");
+    }
+}
+
+#[cfg(test)]
+mod cold_search_tests {
+    use super::*;
+
+    /// The cold search with `grid`: the most closed feasible equilibrium at `c`.
+    fn cold(solver: &FingerSolver, c: Vec2, grid: SeedGrid) -> Option<FingerConfig> {
+        let mut candidates = Vec::new();
+        solver.cold_candidates(c, grid, &mut candidates);
+        solver.choose(candidates, None, Policy::MostClosed).ok()
+    }
+
+    /// The cold search (a 4 × 4 grid within the stops, its starts given up when they stall or
+    /// turn, the stopped modes searched as such) finds the equilibrium that a dense search finds:
+    /// 256 starts over nearly the whole turn, each given the full 60 Newton steps. Three-phalanx
+    /// fingers of the ratio family (R_2 = 0.25 ... 1, R_3 = 0.08 ... 0.83), with and without
+    /// return springs, objects of 20-90 mm, on and off the axis. (Not with the fingertip corner:
+    /// its equilibria are found by neither search reliably, README "Speed".)
+    #[test]
+    fn the_cold_search_finds_what_a_dense_search_finds() {
+        let reference = SeedGrid {
+            starts: 256,
+            budget: Budget::Seeded,
+            within_stops: false,
+        };
+        let (mut cases, mut found, mut differ) = (0, 0, Vec::new());
+        let l = 0.16 / 3.0;
+        for (r2, r3) in [
+            (2.5, 0.83),
+            (5.0, 3.33),
+            (6.67, 3.33),
+            (7.5, 5.0),
+            (10.0, 2.5),
+            (2.5, 3.33),
+        ] {
+            for springs in [false, true] {
+                let radii = vec![0.01, r2 * 1e-3, r3 * 1e-3];
+                let mut hand = Hand::new(0.03, 0.0085, 22.0, vec![l; 3], radii);
+                if springs {
+                    for j in hand.joints.iter_mut() {
+                        j.stiffness_nm_per_rad = 0.01;
+                    }
+                }
+                for radius in [0.02, 0.065, 0.09] {
+                    let solver = FingerSolver::new(&hand, radius);
+                    for k in 0..6 {
+                        let c =
+                            Vec2::new(0.004 * (k % 2) as f64, radius + 0.0085 + 0.015 * k as f64);
+                        let a = cold(&solver, c, SEED_GRID);
+                        let b = cold(&solver, c, reference);
+                        cases += 1;
+                        found += b.is_some() as usize;
+                        let same = match (&a, &b) {
+                            (Some(a), Some(b)) => {
+                                (0..3).all(|j| (a.theta[j] - b.theta[j]).abs() < 1e-9)
+                            }
+                            (None, None) => true,
+                            _ => false,
+                        };
+                        if !same {
+                            differ.push(format!(
+                                "R = 1, {r2}, {r3} mm, springs {springs}, r {radius} m, C {c:?}: {:?} against {:?}",
+                                a.map(|a| a.theta),
+                                b.map(|b| b.theta)
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            found > cases / 4,
+            "{found} of {cases} cases have an equilibrium"
+        );
+        assert!(
+            differ.is_empty(),
+            "{} of {cases} differ:\n{}",
+            differ.len(),
+            differ.join("\n")
+        );
     }
 }
