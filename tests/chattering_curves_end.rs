@@ -2,7 +2,7 @@
 //! within nanometres of being entered, ends as `CurveEnd::Chatter` instead of creeping on in
 //! nanometre steps for hours. The three-phalanx hand with its fingertip corner holding has such
 //! directions next to its weakest one (the weakest-direction search used to hang on one, W =
-//! 0.6915°, until the events were located by the margins; now W = 0.6135° is one): its right
+//! 0.6915°, until the events were located by the margins; now W = 0.603° is one): its right
 //! finger flips between a flat-face and a tip-corner configuration at u = 68.55 mm.
 
 mod common;
@@ -32,11 +32,10 @@ fn a_curve_that_flips_between_two_finger_configurations_ends_as_chatter() {
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let grasp = find_grasp(&model).unwrap();
     let opts = HoldOptions::for_scenario(&s);
-    // A direction that chatters (found by a scan of 0.6-0.8° in steps of 0.0005°: 6 of the 401
-    // since the cold search also solves the stopped modes, 0.6135° the first; before, 0.603°
-    // was the only one). Should the solver's last bits move, this exact direction may no longer
+    // A direction that chatters (found by a scan of 0.6-0.8° in steps of 0.0005°: the only
+    // one of 400). Should the solver's last bits move, this exact direction may no longer
     // chatter: find the new one by such a scan.
-    let w = (0.6 + 0.0005 * 27.0_f64).to_radians(); // 0.6135° as the scan computed it
+    let w = 0.603_f64.to_radians();
     let curve = hold_curve(&model, &grasp, w, &opts);
     assert_eq!(
         curve.end,

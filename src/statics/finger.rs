@@ -251,14 +251,20 @@ const SEED_GRID_STALL: f64 = 0.9;
 /// duplicate test (10⁻⁷ rad), so distinct roots stay distinct.
 const SEED_GRID_ROUNDING_RAD: f64 = 1.0 / (1u32 << 24) as f64;
 
+/// A grid start is given up when a free angle leaves its joint's range by more than this (rad),
+/// 20°: the grid covers the range between the stops, a root beyond a stop settles onto it, and
+/// the stopped modes are searched as such ([`FingerSolver::cold_stops`]).
+const SEED_GRID_BEYOND_STOPS_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
+
 /// How far a damped Newton solve goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Budget {
     /// [`MAX_NEWTON_ITERATIONS`] steps, from a seed near the solution.
     Seeded,
     /// A start of the seed grid: [`SEED_GRID_ITERATIONS`] steps, given up when it stalls
-    /// ([`SEED_GRID_STALL`]) or a free angle leaves (−π, π] (its root there would be an in-range
-    /// configuration's angles plus a turn, which the grid's in-range starts reach).
+    /// ([`SEED_GRID_STALL`]) or a free angle leaves its joint's range by more than
+    /// [`SEED_GRID_BEYOND_STOPS_RAD`] (or leaves (−π, π]: a root there would be an in-range
+    /// configuration's angles plus a turn).
     GridStart,
 }
 
@@ -276,13 +282,24 @@ impl Budget {
 struct GiveUp {
     budget: Budget,
     f_hist: [f64; 2],
+    lo: [f64; MAX_PHALANGES],
+    hi: [f64; MAX_PHALANGES],
 }
 
 impl GiveUp {
-    fn new(budget: Budget) -> GiveUp {
+    fn new(budget: Budget, joints: &[Joint]) -> GiveUp {
+        let margin = SEED_GRID_BEYOND_STOPS_RAD;
+        let mut lo = [-std::f64::consts::PI; MAX_PHALANGES];
+        let mut hi = [std::f64::consts::PI; MAX_PHALANGES];
+        for (j, joint) in joints.iter().enumerate() {
+            lo[j] = (joint.min_rad - margin).max(-std::f64::consts::PI);
+            hi[j] = (joint.max_rad + margin).min(std::f64::consts::PI);
+        }
         GiveUp {
             budget,
             f_hist: [f64::INFINITY; 2],
+            lo,
+            hi,
         }
     }
 
@@ -292,7 +309,7 @@ impl GiveUp {
             return false;
         }
         let stalled = f0 > SEED_GRID_STALL * self.f_hist[it % 2];
-        let turned = free.iter().any(|&j| x[j].abs() > std::f64::consts::PI);
+        let turned = free.iter().any(|&j| x[j] < self.lo[j] || x[j] > self.hi[j]);
         self.f_hist[it % 2] = f0;
         stalled || turned
     }
@@ -308,6 +325,10 @@ struct SeedGrid {
     /// ([`FingerSolver::search_range`]) instead of nearly a whole turn: a root beyond a stop
     /// settles onto it, and the stopped modes are searched as such ([`FingerSolver::cold_stops`]).
     within_stops: bool,
+    /// A root whose stops are not its own (a joint past a stop, a stop that would pull) is
+    /// settled ([`FingerSolver::settle_stops`]: put on or taken off the stops and solved again);
+    /// without, dropped, as the search of the mode it would settle into finds it.
+    resettle: bool,
 }
 
 /// At most this many free joints are put on a stop in the cold search's stopped modes
@@ -319,6 +340,7 @@ const SEED_GRID: SeedGrid = SeedGrid {
     starts: 16,
     budget: Budget::GridStart,
     within_stops: true,
+    resettle: false,
 };
 
 /// How far beyond a joint's stops the cold search's scan and grid reach (rad): 2°.
@@ -891,7 +913,7 @@ impl FingerSolver {
         let mut r1 = [0.0; MAX_PHALANGES];
         let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
         let mut dx = [0.0; MAX_PHALANGES];
-        let mut give_up = GiveUp::new(budget);
+        let mut give_up = GiveUp::new(budget, &self.joints);
         for it in 0..budget.iterations() {
             if bufs[cur].cfg.residual < 1e-13 {
                 return Some(done(&mut bufs[cur]));
@@ -1170,26 +1192,8 @@ impl FingerSolver {
     /// have to pull is released, and the mode is solved again from the current state, until
     /// nothing changes. `None` when a corrected mode has no solution.
     fn settle_stops(&self, c: Vec2, mut cfg: FingerConfig) -> Option<FingerConfig> {
-        let tol = FEASIBILITY_TOL;
         for _ in 0..=2 * self.n {
-            let mut stops = cfg.stops;
-            for j in 0..self.n {
-                let joint = &self.joints[j];
-                let bit = 1u32 << j;
-                if stops.at_min.contains(j) {
-                    if cfg.stop_torque[j] < -tol * self.ta {
-                        stops.at_min.0 &= !bit;
-                    }
-                } else if stops.at_max.contains(j) {
-                    if cfg.stop_torque[j] > tol * self.ta {
-                        stops.at_max.0 &= !bit;
-                    }
-                } else if cfg.theta[j] < joint.min_rad {
-                    stops.at_min.0 |= bit;
-                } else if cfg.theta[j] > joint.max_rad {
-                    stops.at_max.0 |= bit;
-                }
-            }
+            let stops = self.stops_wanted(&cfg);
             if stops == cfg.stops {
                 return Some(cfg);
             }
@@ -1200,6 +1204,31 @@ impl FingerSolver {
             cfg = self.solve_mode(c, mode, &self.seed(&cfg, mode))?;
         }
         None
+    }
+
+    /// The joints `cfg` should have on stops: its own, less those whose stop would have to pull,
+    /// plus those past a stop.
+    fn stops_wanted(&self, cfg: &FingerConfig) -> Stops {
+        let tol = FEASIBILITY_TOL;
+        let mut stops = cfg.stops;
+        for j in 0..self.n {
+            let joint = &self.joints[j];
+            let bit = 1u32 << j;
+            if stops.at_min.contains(j) {
+                if cfg.stop_torque[j] < -tol * self.ta {
+                    stops.at_min.0 &= !bit;
+                }
+            } else if stops.at_max.contains(j) {
+                if cfg.stop_torque[j] > tol * self.ta {
+                    stops.at_max.0 &= !bit;
+                }
+            } else if cfg.theta[j] < joint.min_rad {
+                stops.at_min.0 |= bit;
+            } else if cfg.theta[j] > joint.max_rad {
+                stops.at_max.0 |= bit;
+            }
+        }
+        stops
     }
 
     /// Every contact set that can be an equilibrium. For the paper's finger (no springs, constant
@@ -1303,11 +1332,19 @@ impl FingerSolver {
                 }
             }
         }
-        out.extend(
-            found
-                .into_iter()
-                .filter_map(|cfg| self.settle_stops(c, cfg)),
-        );
+        if grid.resettle {
+            out.extend(
+                found
+                    .into_iter()
+                    .filter_map(|cfg| self.settle_stops(c, cfg)),
+            );
+        } else {
+            out.extend(
+                found
+                    .into_iter()
+                    .filter(|cfg| self.stops_wanted(cfg) == cfg.stops),
+            );
+        }
     }
 
     /// The angles of joint `k` the cold search covers: (−`turn`, `turn`), or with
@@ -1601,6 +1638,7 @@ mod cold_search_tests {
             starts: 256,
             budget: Budget::Seeded,
             within_stops: false,
+            resettle: true,
         };
         let (mut cases, mut found, mut differ) = (0, 0, Vec::new());
         let l = 0.16 / 3.0;
