@@ -418,6 +418,9 @@ struct Pose {
     /// The pose is computed from this phalanx on; the ones before it are already in the
     /// configuration (a Jacobian column moves only the joints from its unknown's on).
     start: usize,
+    /// sin φ_1, cos φ_1 when the caller has them (the one-joint scan's samples of the proximal
+    /// joint, [`full_turn_trig`]): the very values `φ_1.sin_cos()` gives.
+    trig0: Option<(f64, f64)>,
 }
 
 impl Pose {
@@ -425,6 +428,7 @@ impl Pose {
     const FULL: Pose = Pose {
         lazy_from: MAX_PHALANGES,
         start: 0,
+        trig0: None,
     };
 }
 
@@ -610,6 +614,7 @@ impl FingerSolver {
         Pose {
             lazy_from: self.lazy_from(mode),
             start: 0,
+            trig0: None,
         }
     }
 
@@ -701,7 +706,11 @@ impl FingerSolver {
                 cfg.theta[k] = stop.unwrap_or(x[k]);
                 let phi = phi_prev + cfg.theta[k];
                 cfg.phi[k] = phi;
-                let (s, co) = phi.sin_cos();
+                // φ_1 = 0 + θ_1 = θ_1 bit for bit, so a sample's tabulated sin and cos are its own.
+                let (s, co) = match pose.trig0 {
+                    Some(t) if k == 0 => t,
+                    _ => phi.sin_cos(),
+                };
                 cfg.p[k] = co * d.x + s * d.y;
                 // ε_j by rearranging Eq. 3: distance from the infinite line, minus (r + t).
                 cfg.gap[k] = -s * d.x + co * d.y - h;
@@ -1045,32 +1054,37 @@ impl FingerSolver {
             false => self.search_range(k, grid, turn),
         };
         // 144 samples over the whole turn (2.45° apart), as densely over a joint's range.
-        let steps = ((144.0 * (hi - lo) / (2.0 * turn)).ceil() as usize).max(8);
+        let steps = ((FULL_TURN_SAMPLES as f64 * (hi - lo) / (2.0 * turn)).ceil() as usize).max(8);
         let mut r2 = [0.0; MAX_PHALANGES];
         let mut th2 = [0.0; MAX_PHALANGES];
         // One scratch configuration for every sample (the mode is fixed, so each evaluation
         // writes what it reads).
         let mut scratch = Evaluated::empty(self.n, mode.set);
         let pose = self.residual_pose(mode);
-        let mut resid = |x: f64| -> Option<f64> {
+        let mut resid = |x: f64, trig0: Option<(f64, f64)>| -> Option<f64> {
             th2[k] = x;
+            let pose = Pose { trig0, ..pose };
             self.eval_into(c, mode, &th2, &mut r2, &mut scratch, pose)
                 .then_some(r2[k])
         };
+        // The proximal joint's samples over the whole turn: their sin and cos from a table.
+        let table =
+            (k == 0 && (lo, hi, steps) == (-turn, turn, FULL_TURN_SAMPLES)).then(full_turn_trig);
+        let trig = |i: usize| table.map(|t| t[i]);
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
-        let mut prev: (f64, Option<f64>) = (lo, resid(lo));
+        let mut prev: (f64, Option<f64>) = (lo, resid(lo, trig(0)));
         for i in 1..=steps {
             let th = lo + (hi - lo) * i as f64 / steps as f64;
-            let cur = (th, resid(th));
+            let cur = (th, resid(th, trig(i)));
             match (prev.1, cur.1) {
                 (Some(fa), Some(fb)) => brackets.push((prev.0, cur.0, fa, fb)),
                 (Some(fa), None) => {
-                    if let Some((e, fe)) = valid_edge(&mut resid, prev.0, cur.0) {
+                    if let Some((e, fe)) = valid_edge(&mut |x| resid(x, None), prev.0, cur.0) {
                         brackets.push((prev.0, e, fa, fe));
                     }
                 }
                 (None, Some(fb)) => {
-                    if let Some((e, fe)) = valid_edge(&mut resid, cur.0, prev.0) {
+                    if let Some((e, fe)) = valid_edge(&mut |x| resid(x, None), cur.0, prev.0) {
                         brackets.push((e, cur.0, fe, fb));
                     }
                 }
@@ -1083,7 +1097,7 @@ impl FingerSolver {
             if fa.signum() == fb.signum() {
                 continue;
             }
-            let Some(root) = brent(&mut resid, a, b, fa, fb, 1e-15) else {
+            let Some(root) = brent(|x| resid(x, None), a, b, fa, fb, 1e-15) else {
                 continue;
             };
             theta[k] = root;
@@ -1414,6 +1428,23 @@ impl FingerSolver {
         best.map(|(_, c)| c)
             .ok_or(NoFingerEquilibrium::NoFeasibleContactSet { best_margin })
     }
+}
+
+/// Samples of the one-joint scan over the whole turn (±0.98π), 2.45° apart.
+const FULL_TURN_SAMPLES: usize = 144;
+
+/// sin and cos of the whole-turn scan's sample angles θ_i = −0.98π + 1.96π i / 144, i = 0..=144,
+/// computed as the scan computes the angles: its proximal joint's samples look them up instead of
+/// calling `sin_cos` on every one (bit for bit the same values).
+fn full_turn_trig() -> &'static [(f64, f64)] {
+    static TABLE: std::sync::OnceLock<Vec<(f64, f64)>> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        let turn = std::f64::consts::PI * 0.98;
+        let (lo, hi, steps) = (-turn, turn, FULL_TURN_SAMPLES);
+        (0..=steps)
+            .map(|i| (lo + (hi - lo) * i as f64 / steps as f64).sin_cos())
+            .collect()
+    })
 }
 
 /// The edge of the valid range between `good` (valid) and `bad` (invalid) by 48 bisections, and
