@@ -328,7 +328,8 @@ struct SeedGrid {
     within_stops: bool,
     /// A root whose stops are not its own (a joint past a stop, a stop that would pull) is
     /// settled ([`FingerSolver::settle_stops`]: put on or taken off the stops and solved again);
-    /// without, dropped, as the search of the mode it would settle into finds it.
+    /// without, dropped, as the search of the mode it would settle into finds it (unless a
+    /// touching phalanx's stop changes: that root is settled either way).
     resettle: bool,
 }
 
@@ -1354,11 +1355,20 @@ impl FingerSolver {
                     .filter_map(|cfg| self.settle_stops(c, cfg)),
             );
         } else {
-            out.extend(
-                found
-                    .into_iter()
-                    .filter(|cfg| self.stops_wanted(cfg) == cfg.stops),
-            );
+            // A root whose stops should change on a free joint belongs to a stopped mode
+            // searched as such (where its touching phalanges' stops, if any, settle); a touching
+            // phalanx's stop is not a mode of the search, so a root whose stops should change
+            // only there is settled.
+            out.extend(found.into_iter().filter_map(|cfg| {
+                let wanted = self.stops_wanted(&cfg);
+                let changed =
+                    (wanted.at_min.0 ^ cfg.stops.at_min.0) | (wanted.at_max.0 ^ cfg.stops.at_max.0);
+                match (changed, changed & !cfg.set.0) {
+                    (0, _) => Some(cfg),
+                    (_, 0) => self.settle_stops(c, cfg),
+                    _ => None,
+                }
+            }));
         }
     }
 
@@ -1662,7 +1672,8 @@ mod cold_search_tests {
     /// turn, the stopped modes searched as such) finds the equilibrium that a dense search finds:
     /// 256 starts over nearly the whole turn, each given the full 60 Newton steps. Three-phalanx
     /// fingers of the ratio family (R_2 = 0.25 ... 1, R_3 = 0.08 ... 0.83), with and without
-    /// return springs, objects of 20-90 mm, on and off the axis. (Not with the fingertip corner:
+    /// return springs, with a 40° lower stop of the distal joint (a touching phalanx held by its
+    /// stop), objects of 20-90 mm, on and off the axis. (Not with the fingertip corner:
     /// its equilibria are found by neither search reliably, README "Speed".)
     #[test]
     fn the_cold_search_finds_what_a_dense_search_finds() {
@@ -1682,9 +1693,12 @@ mod cold_search_tests {
             (10.0, 2.5),
             (2.5, 3.33),
         ] {
-            for springs in [false, true] {
+            for (springs, distal_stop) in [(false, false), (true, false), (false, true)] {
                 let radii = vec![0.01, r2 * 1e-3, r3 * 1e-3];
                 let mut hand = Hand::new(0.03, 0.0085, 22.0, vec![l; 3], radii);
+                if distal_stop {
+                    hand.joints[2].min_rad = 40f64.to_radians();
+                }
                 if springs {
                     for j in hand.joints.iter_mut() {
                         j.stiffness_nm_per_rad = 0.01;
@@ -1708,7 +1722,7 @@ mod cold_search_tests {
                         };
                         if !same {
                             differ.push(format!(
-                                "R = 1, {r2}, {r3} mm, springs {springs}, r {radius} m, C {c:?}: {:?} against {:?}",
+                                "R = 1, {r2}, {r3} mm, springs {springs}, distal stop {distal_stop}, r {radius} m, C {c:?}: {:?} against {:?}",
                                 a.map(|a| a.theta),
                                 b.map(|b| b.theta)
                             ));
