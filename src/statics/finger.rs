@@ -280,27 +280,18 @@ impl Budget {
 }
 
 /// A grid start's test for giving up ([`Budget::GridStart`]): Σ r² after its last two steps.
-struct GiveUp {
+struct GiveUp<'a> {
     budget: Budget,
     f_hist: [f64; 2],
-    lo: [f64; MAX_PHALANGES],
-    hi: [f64; MAX_PHALANGES],
+    joints: &'a [Joint],
 }
 
-impl GiveUp {
-    fn new(budget: Budget, joints: &[Joint]) -> GiveUp {
-        let margin = SEED_GRID_BEYOND_STOPS_RAD;
-        let mut lo = [-std::f64::consts::PI; MAX_PHALANGES];
-        let mut hi = [std::f64::consts::PI; MAX_PHALANGES];
-        for (j, joint) in joints.iter().enumerate() {
-            lo[j] = (joint.min_rad - margin).max(-std::f64::consts::PI);
-            hi[j] = (joint.max_rad + margin).min(std::f64::consts::PI);
-        }
+impl<'a> GiveUp<'a> {
+    fn new(budget: Budget, joints: &'a [Joint]) -> GiveUp<'a> {
         GiveUp {
             budget,
             f_hist: [f64::INFINITY; 2],
-            lo,
-            hi,
+            joints,
         }
     }
 
@@ -310,10 +301,25 @@ impl GiveUp {
             return false;
         }
         let stalled = f0 > SEED_GRID_STALL * self.f_hist[it % 2];
-        let turned = free.iter().any(|&j| x[j] < self.lo[j] || x[j] > self.hi[j]);
+        let turned = free.iter().any(|&j| {
+            let (lo, hi) = widened_range(
+                &self.joints[j],
+                SEED_GRID_BEYOND_STOPS_RAD,
+                std::f64::consts::PI,
+            );
+            x[j] < lo || x[j] > hi
+        });
         self.f_hist[it % 2] = f0;
         stalled || turned
     }
+}
+
+/// `joint`'s range between its stops, `margin` wider on each side, within (−`limit`, `limit`).
+fn widened_range(joint: &Joint, margin: f64, limit: f64) -> (f64, f64) {
+    (
+        (joint.min_rad - margin).max(-limit),
+        (joint.max_rad + margin).min(limit),
+    )
 }
 
 /// How the cold search seeds a contact set with two or more free joints: `starts` starts on a
@@ -322,9 +328,10 @@ impl GiveUp {
 struct SeedGrid {
     starts: usize,
     budget: Budget,
-    /// The grid, and the one-joint scan of a stopped mode, cover each free joint's range between its stops
-    /// ([`FingerSolver::search_range`]) instead of nearly a whole turn: a root beyond a stop
-    /// settles onto it, and the stopped modes are searched as such ([`FingerSolver::cold_stops`]).
+    /// The grid, and the one-joint scan of a stopped mode, cover each free joint's range between
+    /// its stops ([`FingerSolver::search_range`]) instead of nearly a whole turn: a root beyond a
+    /// stop settles onto it, and the stopped modes are searched as such
+    /// ([`FingerSolver::cold_stops`]).
     within_stops: bool,
     /// A root whose stops are not its own (a joint past a stop, a stop that would pull) is
     /// settled ([`FingerSolver::settle_stops`]: put on or taken off the stops and solved again);
@@ -1051,7 +1058,8 @@ impl FingerSolver {
         // which come in pairs closer than the samples, are caught at other radii (README,
         // "Speed"). A stopped mode is scanned within the stops.
         let turn = std::f64::consts::PI * 0.98;
-        let (lo, hi) = match mode.stops == Stops::NONE {
+        let full_turn = mode.stops == Stops::NONE;
+        let (lo, hi) = match full_turn {
             true => (-turn, turn),
             false => self.search_range(k, grid, turn),
         };
@@ -1070,8 +1078,7 @@ impl FingerSolver {
                 .then_some(r2[k])
         };
         // The proximal joint's samples over the whole turn: their sin and cos from a table.
-        let table =
-            (k == 0 && (lo, hi, steps) == (-turn, turn, FULL_TURN_SAMPLES)).then(full_turn_trig);
+        let table = (k == 0 && full_turn).then(full_turn_trig);
         let trig = |i: usize| table.map(|t| t[i]);
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
         let mut prev: (f64, Option<f64>) = (lo, resid(lo, trig(0)));
@@ -1122,13 +1129,17 @@ impl FingerSolver {
         let m = free.len();
         let per = ((grid.starts as f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 16);
         let total = per.pow(m as u32);
+        let mut range = [(0.0, 0.0); MAX_PHALANGES];
+        for &k in free {
+            range[k] = self.search_range(k, grid, std::f64::consts::PI * 0.9);
+        }
         let mut theta = [0.0; MAX_PHALANGES];
         for idx in 0..total {
             let mut rem = idx;
             for &k in free {
                 let i = rem % per;
                 rem /= per;
-                let (lo, hi) = self.search_range(k, grid, std::f64::consts::PI * 0.9);
+                let (lo, hi) = range[k];
                 theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
             }
             let Some(cfg) = self.solve_mode_within(c, mode, &theta, grid.budget) else {
@@ -1348,42 +1359,31 @@ impl FingerSolver {
                 }
             }
         }
-        if grid.resettle {
-            out.extend(
-                found
-                    .into_iter()
-                    .filter_map(|cfg| self.settle_stops(c, cfg)),
-            );
-        } else {
-            // A root whose stops should change on a free joint belongs to a stopped mode
-            // searched as such (where its touching phalanges' stops, if any, settle); a touching
-            // phalanx's stop is not a mode of the search, so a root whose stops should change
-            // only there is settled.
-            out.extend(found.into_iter().filter_map(|cfg| {
-                let wanted = self.stops_wanted(&cfg);
-                let changed =
-                    (wanted.at_min.0 ^ cfg.stops.at_min.0) | (wanted.at_max.0 ^ cfg.stops.at_max.0);
-                match (changed, changed & !cfg.set.0) {
-                    (0, _) => Some(cfg),
-                    (_, 0) => self.settle_stops(c, cfg),
-                    _ => None,
-                }
-            }));
-        }
+        // A root whose stops should change on a free joint belongs to a stopped mode searched
+        // as such (where its touching phalanges' stops, if any, settle): dropped unless
+        // `grid.resettle`. A touching phalanx's stop is not a mode of the search, so a root whose
+        // stops should change only there is settled.
+        out.extend(found.into_iter().filter_map(|cfg| {
+            let wanted = self.stops_wanted(&cfg);
+            let changed =
+                (wanted.at_min.0 ^ cfg.stops.at_min.0) | (wanted.at_max.0 ^ cfg.stops.at_max.0);
+            match (changed, changed & !cfg.set.0) {
+                (0, _) => Some(cfg),
+                (_, 0) => self.settle_stops(c, cfg),
+                _ if grid.resettle => self.settle_stops(c, cfg),
+                _ => None,
+            }
+        }));
     }
 
     /// The angles of joint `k` the cold search covers: (−`turn`, `turn`), or with
     /// `grid.within_stops` the joint's range between its stops, [`SEARCH_BEYOND_STOPS_RAD`]
     /// wider on each side, within it.
     fn search_range(&self, k: usize, grid: SeedGrid, turn: f64) -> (f64, f64) {
-        let joint = &self.joints[k];
         if !grid.within_stops {
             return (-turn, turn);
         }
-        (
-            (joint.min_rad - SEARCH_BEYOND_STOPS_RAD).max(-turn),
-            (joint.max_rad + SEARCH_BEYOND_STOPS_RAD).min(turn),
-        )
+        widened_range(&self.joints[k], SEARCH_BEYOND_STOPS_RAD, turn)
     }
 
     /// The joints on stops the cold search tries for contact set `set`: none first, then every
