@@ -338,6 +338,9 @@ struct SeedGrid {
     /// without, dropped, as the search of the mode it would settle into finds it (unless a
     /// touching phalanx's stop changes: that root is settled either way).
     resettle: bool,
+    /// The one-joint scan's samples over the whole turn ([`FULL_TURN_SAMPLES`]; as densely over
+    /// a joint's range).
+    scan_samples: usize,
 }
 
 /// At most this many free joints are put on a stop in the cold search's stopped modes
@@ -350,7 +353,24 @@ const SEED_GRID: SeedGrid = SeedGrid {
     budget: Budget::GridStart,
     within_stops: true,
     resettle: false,
+    scan_samples: FULL_TURN_SAMPLES,
 };
+
+/// How close [`valid_edge`] brings its valid end to the invalid one (rad, relative to
+/// max(|θ|, 1)): 4 ulps.
+const EDGE_TOL_RAD: f64 = 4.0 * f64::EPSILON;
+
+/// Reach margins ([`Evaluated::reach`]) this small are rounding: |C − J|² − (t + r)² carries an
+/// error of about ε |C − J|², a few 1e-16 of (t + r)² for the hands of interest.
+const EDGE_MARGIN_NOISE: f64 = 1e-14;
+
+/// The relative slack of [`FingerSolver::out_of_reach`]'s bound: far above the feasibility
+/// tolerances (p_j up to l_j (1 + 1e-10), a joint 3e-10 rad past a stop).
+const REACH_SLACK: f64 = 1e-6;
+
+/// How far past a stop a one-joint scan's interval may lie and still be scanned (rad): a root
+/// there is past the stop, and dropped, unless Newton's polish (to 1e-13) moves it across.
+const SCAN_PAST_STOP_RAD: f64 = 1e-6;
 
 /// How far beyond a joint's stops the cold search's scan and grid reach (rad): 2°.
 const SEARCH_BEYOND_STOPS_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
@@ -389,6 +409,12 @@ pub struct FingerSolver {
 struct Evaluated {
     cfg: FingerConfig,
     dirs: [Vec2; MAX_PHALANGES],
+    /// How far the touching phalanges the pose computed are from losing the object: the least
+    /// of (|C − J_j|² − (t + r)²) / (t + r)² on a flat face, 1 − |cos β| for the tip corner
+    /// ([`FingerSolver::tip_pose`]); when the pose is impossible, that of the phalanx that
+    /// cannot reach (≤ 0). Continuous where a pose stops being possible, so the edge of the
+    /// valid range is a root of it ([`valid_edge`]).
+    reach: f64,
 }
 
 impl Evaluated {
@@ -396,6 +422,7 @@ impl Evaluated {
         Evaluated {
             cfg: FingerConfig::empty(n, set),
             dirs: [Vec2::zeros(); MAX_PHALANGES],
+            reach: f64::INFINITY,
         }
     }
 
@@ -676,7 +703,8 @@ impl FingerSolver {
         pose: Pose,
     ) -> bool {
         let h = self.h;
-        let (cfg, dirs) = (&mut out.cfg, &mut out.dirs);
+        out.reach = f64::INFINITY;
+        let (cfg, dirs, reach) = (&mut out.cfg, &mut out.dirs, &mut out.reach);
         let (mut joint, mut phi_prev, mut e_prev) = match pose.start {
             0 => (Vec2::new(self.b, 0.0), 0.0, Vec2::new(1.0, 0.0)),
             s => (cfg.joints[s], cfg.phi[s - 1], dirs[s - 1]),
@@ -688,8 +716,9 @@ impl FingerSolver {
             let stop = stop_angle(&mode.stops, k, &self.joints[k]);
             let tip = mode.tip && k + 1 == self.n;
             let e = if tip {
-                let Some(e) = self.tip_pose(c, (joint, phi_prev, e_prev), stop, (k, lazy), cfg)
-                else {
+                let (e, margin) = self.tip_pose(c, (joint, phi_prev, e_prev), stop, (k, lazy), cfg);
+                *reach = reach.min(margin);
+                let Some(e) = e else {
                     return false;
                 };
                 e
@@ -698,6 +727,7 @@ impl FingerSolver {
                 // p = sqrt(|d|² − (t + r)²) and e = (p d − (t + r) R90 d) / |d|².
                 let d2 = d.norm_squared();
                 let p2 = d2 - h * h;
+                *reach = reach.min(p2 / (h * h));
                 if p2 <= 0.0 {
                     return false;
                 }
@@ -738,7 +768,8 @@ impl FingerSolver {
     /// |C − K| = r (or fixed by its stop, the distance then a residual the contact force must
     /// zero), the object in the corner's normal cone. Writes θ (unless `lazy` and off a stop), φ,
     /// p = l, the gap residual (on a stop) and the corner's normal into `cfg`; returns e, or
-    /// `None` when K cannot reach C.
+    /// `None` when K cannot reach C, and the reach margin 1 − |cos β| ([`Evaluated::reach`];
+    /// infinite on a stop).
     fn tip_pose(
         &self,
         c: Vec2,
@@ -746,11 +777,12 @@ impl FingerSolver {
         stop: Option<f64>,
         (k, lazy): (usize, bool),
         cfg: &mut FingerConfig,
-    ) -> Option<Vec2> {
+    ) -> (Option<Vec2>, f64) {
         let (l, t) = (self.lengths[k], self.thickness);
         let r = self.h - t;
         let d = c - joint;
         let (rho, alpha) = self.tip_corner;
+        let mut margin = f64::INFINITY;
         let phi = match stop {
             Some(th) => phi_prev + th,
             None => {
@@ -758,8 +790,12 @@ impl FingerSolver {
                 // the corner on the far side of C from the contact side.
                 let dn = d.norm();
                 let cos_b = (dn * dn + rho * rho - r * r) / (2.0 * dn * rho);
-                if !(-1.0..=1.0).contains(&cos_b) {
-                    return None;
+                margin = 1.0 - cos_b.abs();
+                // Not at |cos β| = 1 either: there the force on the corner is along the
+                // diagonal J K, without a moment about J, and its contact force infinite; the
+                // floats next to the edge where cos β rounds to ±1 would give it either sign.
+                if margin.is_nan() || margin <= 0.0 {
+                    return (None, margin);
                 }
                 d.y.atan2(d.x) - cos_b.acos() - alpha
             }
@@ -778,7 +814,7 @@ impl FingerSolver {
         cfg.tip_normal = to_c / to_c.norm();
         // The distance residual when a stop fixes the angle (zero otherwise, by construction).
         cfg.gap[k] = to_c.norm() - r;
-        Some(e)
+        (Some(e), margin)
     }
 
     /// The moment arm about joint `k` of phalanx `j`'s unit contact force: e_j·(C − J_k) on
@@ -1064,38 +1100,45 @@ impl FingerSolver {
             false => self.search_range(k, grid, turn),
         };
         // 144 samples over the whole turn (2.45° apart), as densely over a joint's range.
-        let steps = ((FULL_TURN_SAMPLES as f64 * (hi - lo) / (2.0 * turn)).ceil() as usize).max(8);
+        let samples = grid.scan_samples as f64;
+        let steps = ((samples * (hi - lo) / (2.0 * turn)).ceil() as usize).max(8);
         let mut r2 = [0.0; MAX_PHALANGES];
         let mut th2 = [0.0; MAX_PHALANGES];
         // One scratch configuration for every sample (the mode is fixed, so each evaluation
         // writes what it reads).
         let mut scratch = Evaluated::empty(self.n, mode.set);
         let pose = self.residual_pose(mode);
-        let mut resid = |x: f64, trig0: Option<(f64, f64)>| -> Option<f64> {
+        // The residual at θ_k = x (`None` where the pose is impossible) and the reach margin.
+        let mut resid = |x: f64, trig0: Option<(f64, f64)>| -> (Option<f64>, f64) {
             th2[k] = x;
             let pose = Pose { trig0, ..pose };
-            self.eval_into(c, mode, &th2, &mut r2, &mut scratch, pose)
-                .then_some(r2[k])
+            let valid = self.eval_into(c, mode, &th2, &mut r2, &mut scratch, pose);
+            (valid.then_some(r2[k]), scratch.reach)
         };
         // The proximal joint's samples over the whole turn: their sin and cos from a table.
-        let table = (k == 0 && full_turn).then(full_turn_trig);
+        let table = (k == 0 && full_turn && steps == FULL_TURN_SAMPLES).then(full_turn_trig);
         let trig = |i: usize| table.map(|t| t[i]);
+        let at = |i: usize| lo + (hi - lo) * i as f64 / steps as f64;
+        let (first, last) = self.scan_span(k, grid, at, steps);
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
-        let mut prev: (f64, Option<f64>) = (lo, resid(lo, trig(0)));
-        for i in 1..=steps {
-            let th = lo + (hi - lo) * i as f64 / steps as f64;
-            let cur = (th, resid(th, trig(i)));
+        // Sample i: (θ, residual, reach margin).
+        let sample = |i: usize, resid: &mut dyn FnMut(f64, _) -> (Option<f64>, f64)| {
+            let (f, m) = resid(at(i), trig(i));
+            (at(i), f, m)
+        };
+        let mut prev = sample(first, &mut resid);
+        for i in first + 1..=last {
+            let cur = sample(i, &mut resid);
+            let mut edge = |good, bad| valid_edge(&mut |x| resid(x, None), good, bad);
             match (prev.1, cur.1) {
                 (Some(fa), Some(fb)) => brackets.push((prev.0, cur.0, fa, fb)),
                 (Some(fa), None) => {
-                    if let Some((e, fe)) = valid_edge(&mut |x| resid(x, None), prev.0, cur.0) {
-                        brackets.push((prev.0, e, fa, fe));
-                    }
+                    let (e, fe) = edge((prev.0, fa, prev.2), (cur.0, cur.2));
+                    brackets.push((prev.0, e, fa, fe));
                 }
                 (None, Some(fb)) => {
-                    if let Some((e, fe)) = valid_edge(&mut |x| resid(x, None), cur.0, prev.0) {
-                        brackets.push((e, cur.0, fe, fb));
-                    }
+                    let (e, fe) = edge((cur.0, fb, cur.2), (prev.0, prev.2));
+                    brackets.push((e, cur.0, fe, fb));
                 }
                 (None, None) => {}
             }
@@ -1106,7 +1149,7 @@ impl FingerSolver {
             if fa.signum() == fb.signum() {
                 continue;
             }
-            let Some(root) = brent(|x| resid(x, None), a, b, fa, fb, 1e-15) else {
+            let Some(root) = brent(|x| resid(x, None).0, a, b, fa, fb, 1e-15) else {
                 continue;
             };
             theta[k] = root;
@@ -1114,6 +1157,34 @@ impl FingerSolver {
                 out.push(cfg);
             }
         }
+    }
+
+    /// The samples `first..=last` of the one-joint scan of joint `k` (sample `i` at `at(i)`, `i`
+    /// = 0..=`steps`, increasing) whose intervals meet the joint's range between its stops: the
+    /// cold search drops a root past a stop of a free joint ([`Self::cold_candidates`]; that
+    /// stopped mode is searched as such), so an interval wholly past a stop, by more than
+    /// [`SCAN_PAST_STOP_RAD`], is not scanned. The samples scanned are the very ones of the
+    /// whole scan, so are the brackets and roots within the range. The dense reference, which
+    /// settles such roots (`grid.resettle`), scans every sample.
+    fn scan_span(
+        &self,
+        k: usize,
+        grid: SeedGrid,
+        at: impl Fn(usize) -> f64,
+        steps: usize,
+    ) -> (usize, usize) {
+        if grid.resettle {
+            return (0, steps);
+        }
+        let joint = &self.joints[k];
+        let (min, max) = (
+            joint.min_rad - SCAN_PAST_STOP_RAD,
+            joint.max_rad + SCAN_PAST_STOP_RAD,
+        );
+        // The last sample below the range and the first above it.
+        let first = (1..=steps).take_while(|&i| at(i) < min).last().unwrap_or(0);
+        let last = (0..=steps).find(|&i| at(i) > max).unwrap_or(steps);
+        (first, last.max(first))
     }
 
     /// Several free joints: Newton from a grid of seeds over their angles, duplicates dropped.
@@ -1353,6 +1424,10 @@ impl FingerSolver {
     fn cold_candidates(&self, c: Vec2, grid: SeedGrid, out: &mut Vec<FingerConfig>) {
         let mut found = Vec::new();
         for set in self.contact_sets() {
+            // The dense reference searches every set.
+            if !grid.resettle && self.out_of_reach(c, set) {
+                continue;
+            }
             for stops in self.cold_stops(set) {
                 for mode in self.modes(set, stops) {
                     self.cold_solutions(c, mode, grid, &mut found);
@@ -1384,6 +1459,44 @@ impl FingerSolver {
             return (-turn, turn);
         }
         widened_range(&self.joints[k], SEARCH_BEYOND_STOPS_RAD, turn)
+    }
+
+    /// Whether no pose with the joints between their stops lets every phalanx of `set` touch an
+    /// object centred at `c`: a necessary condition of any feasible equilibrium of `set`'s
+    /// modes. A touching phalanx j has |C − J_j| ≤ √(l_j² + (t + r)²) on its flat face (Eq. 3
+    /// with 0 ≤ p_j ≤ l_j, Eq. 8), ≤ √(l_j² + t²) + r with its tip corner; J_1 is the palm's
+    /// joint, J_2 lies on an arc of radius l_1 about it (θ_1 between its stops), and J_j at
+    /// least that arc's distance from C less l_2 + … + l_{j−1}.
+    fn out_of_reach(&self, c: Vec2, set: ContactSet) -> bool {
+        let base = Vec2::new(self.b, 0.0);
+        let d0 = c - base;
+        let (l0, j0) = (self.lengths[0], &self.joints[0]);
+        let tau = 2.0 * std::f64::consts::PI;
+        let alpha = d0.y.atan2(d0.x);
+        let on_arc = [alpha - tau, alpha, alpha + tau]
+            .iter()
+            .any(|&a| a >= j0.min_rad && a <= j0.max_rad);
+        let end = |th: f64| (c - (base + Vec2::new(th.cos(), th.sin()) * l0)).norm();
+        let to_arc = match on_arc {
+            true => (d0.norm() - l0).abs(),
+            false => end(j0.min_rad).min(end(j0.max_rad)),
+        };
+        let mut beyond = 0.0;
+        (0..self.n).any(|j| {
+            let nearest = match j {
+                0 => d0.norm(),
+                _ => to_arc - beyond,
+            };
+            if j > 0 {
+                beyond += self.lengths[j];
+            }
+            let l = self.lengths[j];
+            let reach = match self.corner && j + 1 == self.n {
+                true => l.hypot(self.thickness) + (self.h - self.thickness),
+                false => l.hypot(self.h),
+            };
+            set.contains(j) && nearest > reach * (1.0 + REACH_SLACK)
+        })
     }
 
     /// The joints on stops the cold search tries for contact set `set`: none first, then every
@@ -1458,23 +1571,66 @@ fn full_turn_trig() -> &'static [(f64, f64)] {
     })
 }
 
-/// The edge of the valid range between `good` (valid) and `bad` (invalid) by 48 bisections, and
-/// the residual there; `None` if the edge itself is invalid.
+/// The edge of the valid range between `good` = (θ, residual, reach margin), valid, and `bad` =
+/// (θ, reach margin), invalid: the last valid angle before it, within [`EDGE_TOL_RAD`], and the
+/// residual there. The edge is a root of the reach margin ([`Evaluated::reach`], smooth near
+/// it), found by secant steps on the last two points, kept within the bracket and bisecting
+/// wherever a step leaves it or two steps did not halve it; an end whose margin is rounding
+/// ([`EDGE_MARGIN_NOISE`]) is left by nudges that double. `eval` gives the residual (`None`
+/// where the pose is impossible) and the margin at an angle; validity, not the margin's sign,
+/// decides each side. About six evaluations where 48 bisections took 49.
 fn valid_edge(
-    resid: &mut impl FnMut(f64) -> Option<f64>,
-    good: f64,
-    bad: f64,
-) -> Option<(f64, f64)> {
-    let (mut good, mut bad) = (good, bad);
-    for _ in 0..48 {
-        let mid = 0.5 * (good + bad);
-        if resid(mid).is_some() {
-            good = mid;
+    eval: &mut impl FnMut(f64) -> (Option<f64>, f64),
+    (good, f_good, m_good): (f64, f64, f64),
+    (bad, m_bad): (f64, f64),
+) -> (f64, f64) {
+    let (mut g, mut fg, mut mg) = (good, f_good, m_good);
+    let (mut b, mut mb) = (bad, m_bad);
+    // Close enough: the bisection this replaces stopped within 1.5e-16 rad.
+    let close = |g: f64, b: f64| (b - g).abs() <= EDGE_TOL_RAD * g.abs().max(1.0);
+    // The last two points evaluated (for the secant), the widths of the last two steps, and the
+    // nudge off an end that lies within the margin's rounding of the edge.
+    let mut last = [(g, mg), (b, mb)];
+    let mut widths = [f64::INFINITY; 2];
+    let mut nudge = EDGE_TOL_RAD * g.abs().max(1.0);
+    for step in 0..200 {
+        if close(g, b) {
+            break;
+        }
+        let mid = 0.5 * (g + b);
+        let width = (b - g).abs();
+        let toward_bad = (b - g).signum();
+        let inside = |x: f64| (x - g) * (x - b) < 0.0;
+        let x = if mg.abs() <= EDGE_MARGIN_NOISE || mb.abs() <= EDGE_MARGIN_NOISE {
+            // An end within rounding of the edge: step off it by a nudge that doubles, until
+            // the other side is reached; then bisect the few ulps between.
+            let from = match mb.abs() <= EDGE_MARGIN_NOISE {
+                true => b - toward_bad * nudge,
+                false => g + toward_bad * nudge,
+            };
+            nudge *= 2.0;
+            if inside(from) {
+                from
+            } else {
+                mid
+            }
         } else {
-            bad = mid;
+            let [(x1, m1), (x2, m2)] = last;
+            let secant = x2 - m2 * (x2 - x1) / (m2 - m1);
+            match inside(secant) && width < 0.5 * widths[step % 2] {
+                true => secant,
+                false => mid,
+            }
+        };
+        widths[step % 2] = width;
+        let (f, m) = eval(x);
+        last = [last[1], (x, m)];
+        match f {
+            Some(f) => (g, fg, mg) = (x, f, m),
+            None => (b, mb) = (x, m),
         }
     }
-    resid(good).map(|f| (good, f))
+    (g, fg)
 }
 
 #[cfg(test)]
@@ -1682,6 +1838,7 @@ mod cold_search_tests {
             budget: Budget::Seeded,
             within_stops: false,
             resettle: true,
+            scan_samples: 4 * FULL_TURN_SAMPLES,
         };
         let (mut cases, mut found, mut differ) = (0, 0, Vec::new());
         let l = 0.16 / 3.0;
@@ -1693,9 +1850,16 @@ mod cold_search_tests {
             (10.0, 2.5),
             (2.5, 3.33),
         ] {
-            for (springs, distal_stop) in [(false, false), (true, false), (false, true)] {
+            for (springs, distal_stop, corner) in [
+                (false, false, false),
+                (true, false, false),
+                (false, true, false),
+                (false, false, true),
+                (true, false, true),
+            ] {
                 let radii = vec![0.01, r2 * 1e-3, r3 * 1e-3];
                 let mut hand = Hand::new(0.03, 0.0085, 22.0, vec![l; 3], radii);
+                hand.fingertip_corner = corner;
                 if distal_stop {
                     hand.joints[2].min_rad = 40f64.to_radians();
                 }
@@ -1722,7 +1886,7 @@ mod cold_search_tests {
                         };
                         if !same {
                             differ.push(format!(
-                                "R = 1, {r2}, {r3} mm, springs {springs}, distal stop {distal_stop}, r {radius} m, C {c:?}: {:?} against {:?}",
+                                "R = 1, {r2}, {r3} mm, springs {springs}, distal stop {distal_stop}, corner {corner}, r {radius} m, C {c:?}: {:?} against {:?}",
                                 a.map(|a| a.theta),
                                 b.map(|b| b.theta)
                             ));
