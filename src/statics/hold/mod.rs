@@ -135,6 +135,20 @@ pub enum CurveEnd {
     AboveBound,
 }
 
+/// A step this short (m) that fails is not retried: from 1 µm on, the prediction is good enough
+/// that a failure is the curve's end, not a step too long for the tracking, so the end is
+/// bisected (one track per halving, where stepping to the failure again took two more).
+pub const TRUSTED_FAILURE_M: f64 = 1e-6;
+
+/// The end a failed track means.
+fn end_of(e: &TrackError) -> CurveEnd {
+    match e {
+        TrackError::Fold => CurveEnd::Fold,
+        TrackError::NoEquilibrium(NoEquilibrium::BelowPalm { .. }) => CurveEnd::Palm,
+        TrackError::NoEquilibrium(_) => CurveEnd::NoFingerEquilibrium,
+    }
+}
+
 /// How many contact changes in a row, each close to the last, end a curve as
 /// [`CurveEnd::Chatter`].
 pub const CHATTER_CHANGES: u32 = 16;
@@ -231,6 +245,9 @@ struct Walk<'a> {
     last_change_m: Option<f64>,
     /// How many changes in a row followed the one before within [`CHATTER_SPAN`] tolerances.
     close_changes: u32,
+    /// The nearest u ahead where a step of at most [`TRUSTED_FAILURE_M`] failed, and the end
+    /// it means: the curve's end is bisected towards it, never stepped past.
+    failed_at: Option<(f64, CurveEnd)>,
 }
 
 impl<'a> Walk<'a> {
@@ -254,6 +271,7 @@ impl<'a> Walk<'a> {
             du: opts.sample_step_m,
             last_change_m: None,
             close_changes: 0,
+            failed_at: None,
         }
     }
 
@@ -273,6 +291,11 @@ impl<'a> Walk<'a> {
         if self.u >= self.opts.max_travel_m {
             return Some(CurveEnd::MaxTravel);
         }
+        if let Some((f, end)) = self.failed_at {
+            if f - self.u <= self.opts.event_tol_m {
+                return Some(end);
+            }
+        }
         let next_sample = self.opts.sample_step_m * self.k_next as f64;
         let target = (self.u + self.du)
             .min(next_sample)
@@ -288,6 +311,10 @@ impl<'a> Walk<'a> {
                 self.dvdu = (new.v - self.cur.v) / h;
                 self.moved(target, new, next_sample);
                 self.du = (self.du * 2.0).min(self.opts.sample_step_m);
+                if let Some((f, _)) = self.failed_at.filter(|(f, _)| self.u + self.du >= *f) {
+                    // Bisect towards the trusted failure instead of stepping to it again.
+                    self.du = 0.5 * (f - self.u);
+                }
                 None
             }
             Ok(new) => {
@@ -303,13 +330,14 @@ impl<'a> Walk<'a> {
                 self.du = self.opts.sample_step_m;
                 None
             }
-            Err(_) if h > self.opts.event_tol_m => {
+            Err(e) if h > self.opts.event_tol_m => {
                 self.du = 0.5 * h;
+                if h <= TRUSTED_FAILURE_M {
+                    self.failed_at = Some((target, end_of(&e)));
+                }
                 None
             }
-            Err(TrackError::Fold) => Some(CurveEnd::Fold),
-            Err(TrackError::NoEquilibrium(NoEquilibrium::BelowPalm { .. })) => Some(CurveEnd::Palm),
-            Err(TrackError::NoEquilibrium(_)) => Some(CurveEnd::NoFingerEquilibrium),
+            Err(e) => Some(end_of(&e)),
         }
     }
 
