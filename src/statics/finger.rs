@@ -1181,10 +1181,26 @@ impl FingerSolver {
             joint.min_rad - SCAN_PAST_STOP_RAD,
             joint.max_rad + SCAN_PAST_STOP_RAD,
         );
-        // The last sample below the range and the first above it.
-        let first = (1..=steps).take_while(|&i| at(i) < min).last().unwrap_or(0);
-        let last = (0..=steps).find(|&i| at(i) > max).unwrap_or(steps);
-        (first, last.max(first))
+        // The last sample below the range and the first above it: from the linear estimate of
+        // the index, stepped to the exact one (`at` increases).
+        let (lo, hi) = (at(0), at(steps));
+        let guess =
+            |v: f64| (((v - lo) / (hi - lo)) * steps as f64).clamp(0.0, steps as f64) as usize;
+        let mut first = guess(min);
+        while first < steps && at(first + 1) < min {
+            first += 1;
+        }
+        while first > 0 && at(first) >= min {
+            first -= 1;
+        }
+        let mut last = guess(max).max(first);
+        while last > first && at(last - 1) > max {
+            last -= 1;
+        }
+        while last < steps && at(last) <= max {
+            last += 1;
+        }
+        (first, last)
     }
 
     /// Several free joints: Newton from a grid of seeds over their angles, duplicates dropped.
@@ -1271,7 +1287,7 @@ impl FingerSolver {
     }
 
     fn feasible(&self, cfg: &FingerConfig) -> bool {
-        cfg.residual < 1e-9 && self.margin(cfg) >= -FEASIBILITY_TOL
+        feasible_with(cfg, self.margin(cfg))
     }
 
     /// The unknowns of `mode` taken from a solved configuration: the angles, and for touching
@@ -1396,7 +1412,7 @@ impl FingerSolver {
         // Along a path (Continue) a new contact set appears continuously from the previous
         // configuration, so the hint's angles seed every set. Without a path, or when the most
         // closed configuration is wanted and no seeded one is feasible, search cold.
-        let mut candidates: Vec<FingerConfig> = Vec::new();
+        let mut choice = Choice::new(hint, policy);
         if let Some(h) = hint {
             for set in self.contact_sets() {
                 for mode in self.modes(set, h.stops) {
@@ -1404,24 +1420,26 @@ impl FingerSolver {
                         Some((m, cfg)) if m == mode => cfg,
                         _ => self.solve_settled(c, mode, &self.seed(h, mode)),
                     };
-                    candidates.extend(cfg);
+                    if let Some(cfg) = cfg {
+                        choice.offer(self, cfg);
+                    }
                 }
             }
         }
         let cold = match (policy, hint) {
             (_, None) => true,
-            (Policy::MostClosed, Some(_)) => !candidates.iter().any(|c| self.feasible(c)),
+            (Policy::MostClosed, Some(_)) => choice.best.is_none(),
             (Policy::Continue, Some(_)) => false,
         };
         if cold {
-            self.cold_candidates(c, SEED_GRID, &mut candidates);
+            self.cold_candidates(c, SEED_GRID, &mut |cfg| choice.offer(self, cfg));
         }
-        self.choose(candidates, hint, policy)
+        choice.result()
     }
 
     /// The cold search: every contact set's solutions found without a starting guess
-    /// ([`Self::cold_solutions`]), their stops settled, appended to `out`.
-    fn cold_candidates(&self, c: Vec2, grid: SeedGrid, out: &mut Vec<FingerConfig>) {
+    /// ([`Self::cold_solutions`]), their stops settled, given to `out` in order.
+    fn cold_candidates(&self, c: Vec2, grid: SeedGrid, out: &mut impl FnMut(FingerConfig)) {
         let mut found = Vec::new();
         for set in self.contact_sets() {
             // The dense reference searches every set.
@@ -1438,17 +1456,20 @@ impl FingerSolver {
         // as such (where its touching phalanges' stops, if any, settle): dropped unless
         // `grid.resettle`. A touching phalanx's stop is not a mode of the search, so a root whose
         // stops should change only there is settled.
-        out.extend(found.into_iter().filter_map(|cfg| {
+        for cfg in found {
             let wanted = self.stops_wanted(&cfg);
             let changed =
                 (wanted.at_min.0 ^ cfg.stops.at_min.0) | (wanted.at_max.0 ^ cfg.stops.at_max.0);
-            match (changed, changed & !cfg.set.0) {
+            let kept = match (changed, changed & !cfg.set.0) {
                 (0, _) => Some(cfg),
                 (_, 0) => self.settle_stops(c, cfg),
                 _ if grid.resettle => self.settle_stops(c, cfg),
                 _ => None,
+            };
+            if let Some(cfg) = kept {
+                out(cfg);
             }
-        }));
+        }
     }
 
     /// The angles of joint `k` the cold search covers: (−`turn`, `turn`), or with
@@ -1523,34 +1544,59 @@ impl FingerSolver {
             (on <= COLD_STOPPED_JOINTS).then_some(stops)
         })
     }
+}
 
-    /// The best feasible candidate by `policy`.
-    fn choose(
-        &self,
-        candidates: Vec<FingerConfig>,
-        hint: Option<&FingerConfig>,
-        policy: Policy,
-    ) -> Result<FingerConfig, NoFingerEquilibrium> {
-        let mut best: Option<(f64, FingerConfig)> = None;
-        let mut best_margin = f64::NEG_INFINITY;
-        for cfg in candidates {
-            let margin = self.margin(&cfg);
-            best_margin = best_margin.max(margin);
-            if !self.feasible(&cfg) {
-                continue;
-            }
-            let score = match (policy, hint) {
-                (Policy::Continue, Some(h)) => -(0..self.n)
-                    .map(|j| (cfg.theta[j] - h.theta[j]).abs())
-                    .sum::<f64>(),
-                _ => self.closedness(&cfg),
-            };
-            if best.as_ref().is_none_or(|(s, _)| score > *s) {
-                best = Some((score, cfg));
-            }
+/// A solved configuration with feasibility margin `margin` ([`FingerSolver::margin`]) is an
+/// equilibrium the finger can be in: its residual converged, no margin violated.
+fn feasible_with(cfg: &FingerConfig, margin: f64) -> bool {
+    cfg.residual < 1e-9 && margin >= -FEASIBILITY_TOL
+}
+
+/// The best feasible candidate of a solve by its policy ([`FingerSolver::solve`]): the
+/// candidates are offered in order, each one's margin computed once; the first of equal scores
+/// stays.
+struct Choice<'h> {
+    hint: Option<&'h FingerConfig>,
+    policy: Policy,
+    best: Option<(f64, FingerConfig)>,
+    best_margin: f64,
+}
+
+impl<'h> Choice<'h> {
+    fn new(hint: Option<&'h FingerConfig>, policy: Policy) -> Self {
+        Choice {
+            hint,
+            policy,
+            best: None,
+            best_margin: f64::NEG_INFINITY,
         }
-        best.map(|(_, c)| c)
-            .ok_or(NoFingerEquilibrium::NoFeasibleContactSet { best_margin })
+    }
+
+    /// Weigh `cfg`: kept when feasible ([`FingerSolver::feasible`]) and better by the policy:
+    /// nearest the hint along a path, the most closed otherwise.
+    fn offer(&mut self, solver: &FingerSolver, cfg: FingerConfig) {
+        let margin = solver.margin(&cfg);
+        self.best_margin = self.best_margin.max(margin);
+        if !feasible_with(&cfg, margin) {
+            return;
+        }
+        let score = match (self.policy, self.hint) {
+            (Policy::Continue, Some(h)) => -(0..solver.n)
+                .map(|j| (cfg.theta[j] - h.theta[j]).abs())
+                .sum::<f64>(),
+            _ => solver.closedness(&cfg),
+        };
+        if self.best.as_ref().is_none_or(|(s, _)| score > *s) {
+            self.best = Some((score, cfg));
+        }
+    }
+
+    fn result(self) -> Result<FingerConfig, NoFingerEquilibrium> {
+        self.best
+            .map(|(_, c)| c)
+            .ok_or(NoFingerEquilibrium::NoFeasibleContactSet {
+                best_margin: self.best_margin,
+            })
     }
 }
 
@@ -1819,9 +1865,9 @@ mod cold_search_tests {
 
     /// The cold search with `grid`: the most closed feasible equilibrium at `c`.
     fn cold(solver: &FingerSolver, c: Vec2, grid: SeedGrid) -> Option<FingerConfig> {
-        let mut candidates = Vec::new();
-        solver.cold_candidates(c, grid, &mut candidates);
-        solver.choose(candidates, None, Policy::MostClosed).ok()
+        let mut choice = Choice::new(None, Policy::MostClosed);
+        solver.cold_candidates(c, grid, &mut |cfg| choice.offer(solver, cfg));
+        choice.result().ok()
     }
 
     /// The cold search (a 4 × 4 grid within the stops, its starts given up when they stall or

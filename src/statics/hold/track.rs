@@ -36,11 +36,18 @@ pub(super) struct Tracked {
 impl<'a> PullLine<'a> {
     /// The line through the grasp along W = `angle_rad`.
     pub(super) fn new(model: &'a StaticModel, grasp: &Grasp, angle_rad: f64) -> PullLine<'a> {
+        // The pull straight out of the palm, W = 90°, along e_y exactly (cos(π/2) is 6e-17 in
+        // floats): a grasp on the symmetry axis then stays on it, the across root at v = 0 by
+        // symmetry, and each hand solve there is one finger's (`StaticModel::solve`).
+        let (sin, cos) = match angle_rad == std::f64::consts::FRAC_PI_2 {
+            true => (1.0, 0.0),
+            false => angle_rad.sin_cos(),
+        };
         PullLine {
             model,
             origin: grasp.state.position,
-            eu: Vec2::new(angle_rad.cos(), angle_rad.sin()),
-            ev: Vec2::new(-angle_rad.sin(), angle_rad.cos()),
+            eu: Vec2::new(cos, sin),
+            ev: Vec2::new(-sin, cos),
             palm: model.palm_height_m(),
             fscale: model.hand().force_scale_n(),
         }
