@@ -262,3 +262,47 @@ fn on_the_symmetry_line_the_left_finger_is_the_right_one() {
         assert!(checked > 10, "{name}: {checked} heights solved");
     }
 }
+
+/// A mirror pair of positions off the symmetry line, from a state on it that is its own mirror
+/// image (as the grasp's stiffness takes them): `StaticModel::solve_mirror_pair` solves each
+/// finger once, and gives what the two hand solves give, bit for bit, failures included.
+#[test]
+fn a_mirror_pair_is_two_hand_solves() {
+    let same = |a: &HandState, b: &HandState| {
+        a.right.is_the_same(&b.right)
+            && a.left.is_the_same(&b.left)
+            && a.position == b.position
+            && a.force == b.force
+    };
+    for (name, hand, r) in cases() {
+        let model = StaticModel::new(&hand, r);
+        let (palm, top) = (model.palm_height_m(), model.reach_height_m());
+        let mut hint: Option<HandState> = None;
+        let mut pairs = 0;
+        for i in 0..=40 {
+            let c = Vec2::new(0.0, palm + (top - palm) * i as f64 / 40.0);
+            let Ok(state) = model.solve(c, hint.as_ref(), Policy::MostClosed) else {
+                hint = None;
+                continue;
+            };
+            for dx in [1e-6, 1e-3, 2e-2] {
+                let p = c + Vec2::new(dx, 0.0);
+                let [a, b] = model.solve_mirror_pair(p, &state, Policy::Continue);
+                let (x, y) = (
+                    model.solve(p, Some(&state), Policy::Continue),
+                    model.solve(mirror(p), Some(&state), Policy::Continue),
+                );
+                for (pair, own) in [(&a, &x), (&b, &y)] {
+                    match (pair, own) {
+                        (Ok(s), Ok(t)) => assert!(same(s, t), "{name}: Y = {} m, dx {dx}", c.y),
+                        (Err(e), Err(f)) => assert_eq!(e, f, "{name}: Y = {} m, dx {dx}", c.y),
+                        _ => panic!("{name}: Y = {} m, dx {dx}: {pair:?} against {own:?}", c.y),
+                    }
+                }
+                pairs += 1;
+            }
+            hint = Some(state);
+        }
+        assert!(pairs > 30, "{name}: {pairs} pairs");
+    }
+}

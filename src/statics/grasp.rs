@@ -90,24 +90,19 @@ pub fn stiffness(model: &StaticModel, state: &HandState) -> Option<Matrix2<f64>>
             .ok()
             .map(|s| s.force)
     };
-    let fx = (f(Vec2::new(d, 0.0))? - f(Vec2::new(-d, 0.0))?) / (2.0 * d);
+    // X ± d: a mirror pair (one solve per finger when the state is its own mirror image).
+    let [plus, minus] =
+        model.solve_mirror_pair(state.position + Vec2::new(d, 0.0), state, Policy::Continue);
+    let fx = (plus.ok()?.force - minus.ok()?.force) / (2.0 * d);
     let fy = (f(Vec2::new(0.0, d))? - f(Vec2::new(0.0, -d))?) / (2.0 * d);
     Some(Matrix2::new(fx.x, fy.x, fx.y, fy.y))
 }
 
 fn palm_stiffness_xx(model: &StaticModel, state: &HandState) -> Option<f64> {
     let d = 1e-6 * model.hand().finger_length_m();
-    let f = |dx: f64| -> Option<f64> {
-        model
-            .solve(
-                state.position + Vec2::new(dx, 0.0),
-                Some(state),
-                Policy::Continue,
-            )
-            .ok()
-            .map(|s| s.force.x)
-    };
-    Some((f(d)? - f(-d)?) / (2.0 * d))
+    let [plus, minus] =
+        model.solve_mirror_pair(state.position + Vec2::new(d, 0.0), state, Policy::Continue);
+    Some((plus.ok()?.force.x - minus.ok()?.force.x) / (2.0 * d))
 }
 
 /// The stable grasp of the model's object (Eqs. 13-17), searched on the symmetry axis from the

@@ -246,6 +246,46 @@ impl StaticModel {
         })
     }
 
+    /// [`Self::solve`] at `position` and at its mirror image, from the same `hint`. When the
+    /// hint is its own mirror image ([`Self::mirrors`]), the left finger at either position
+    /// solves the very problem of the right finger at the other, so each is solved once: two
+    /// finger solves instead of four, the same states bit for bit (`static_model_properties`).
+    pub fn solve_mirror_pair(
+        &self,
+        position: Vec2,
+        hint: &HandState,
+        policy: Policy,
+    ) -> [Result<HandState, NoEquilibrium>; 2] {
+        let other = mirror(position);
+        let palm = self.palm_height_m();
+        if position.x == 0.0
+            || !self.mirrors(hint)
+            || position.y < palm - 1e-9 * self.hand.finger_length_m()
+        {
+            return [
+                self.solve(position, Some(hint), policy),
+                self.solve(other, Some(hint), policy),
+            ];
+        }
+        let right = |p: Vec2| self.fingers[1].solve(p, Some(&hint.right), policy);
+        let (at, mirrored) = (right(position), right(other));
+        let state = |p: Vec2, right: &Result<_, _>, left: &Result<_, _>| {
+            let side = |side| move |reason| NoEquilibrium::Finger { side, reason };
+            let right: FingerConfig = (*right).map_err(side(Side::Right))?;
+            let left: FingerConfig = (*left).map_err(side(Side::Left))?;
+            Ok(HandState {
+                position: p,
+                right,
+                left,
+                force: right.force_on_object() + mirror(left.force_on_object()),
+            })
+        };
+        [
+            state(position, &at, &mirrored),
+            state(other, &mirrored, &at),
+        ]
+    }
+
     /// The hand's potential of a state (J): for the paper's finger the cable potential
     /// V = −T_a Σ_i Σ_j R_j θ_ij (Eq. 12: the work needed to move the object from A to B is
     /// V_B − V_A = T_a Σ R_j (θ_jA − θ_jB)); with springs or an elastic cable, their energy too
