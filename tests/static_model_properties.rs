@@ -228,6 +228,24 @@ fn scaling_every_length_changes_only_positions() {
     }
 }
 
+/// The hand solved at `points` + 1 heights from the palm to the fingers' reach on the symmetry
+/// axis, as the grasp search walks it (each from the one below, cold after a height without an
+/// equilibrium): every solved state with the hint it was solved from.
+fn along_the_axis(model: &StaticModel, points: usize) -> Vec<(Option<HandState>, HandState)> {
+    let (palm, top) = (model.palm_height_m(), model.reach_height_m());
+    let mut hint: Option<HandState> = None;
+    let mut out = Vec::new();
+    for i in 0..=points {
+        let c = Vec2::new(0.0, palm + (top - palm) * i as f64 / points as f64);
+        let solved = model.solve(c, hint.as_ref(), Policy::MostClosed).ok();
+        if let Some(state) = solved {
+            out.push((hint, state));
+        }
+        hint = solved;
+    }
+    out
+}
+
 /// On the symmetry line the model takes the left finger to be the right one: for every hand and
 /// every object height from the palm to the fingers' reach (cold, then along the axis as the
 /// grasp search goes), that is what the left finger's own solve in its mirrored frame gives, bit
@@ -237,15 +255,9 @@ fn on_the_symmetry_line_the_left_finger_is_the_right_one() {
     use handrig::model::Side;
     for (name, hand, r) in cases() {
         let model = StaticModel::new(&hand, r);
-        let (palm, top) = (model.palm_height_m(), model.reach_height_m());
-        let mut hint: Option<HandState> = None;
         let mut checked = 0;
-        for i in 0..=60 {
-            let c = Vec2::new(0.0, palm + (top - palm) * i as f64 / 60.0);
-            let Ok(state) = model.solve(c, hint.as_ref(), Policy::MostClosed) else {
-                hint = None;
-                continue;
-            };
+        for (hint, state) in along_the_axis(&model, 60) {
+            let c = state.position;
             let own = model
                 .finger_on(Side::Left)
                 .solve(
@@ -257,7 +269,6 @@ fn on_the_symmetry_line_the_left_finger_is_the_right_one() {
             assert!(state.left.is_the_same(&own), "{name}: Y = {} m", c.y);
             assert!(state.is_mirror_symmetric());
             checked += 1;
-            hint = Some(state);
         }
         assert!(checked > 10, "{name}: {checked} heights solved");
     }
@@ -276,15 +287,9 @@ fn a_mirror_pair_is_two_hand_solves() {
     };
     for (name, hand, r) in cases() {
         let model = StaticModel::new(&hand, r);
-        let (palm, top) = (model.palm_height_m(), model.reach_height_m());
-        let mut hint: Option<HandState> = None;
         let mut pairs = 0;
-        for i in 0..=40 {
-            let c = Vec2::new(0.0, palm + (top - palm) * i as f64 / 40.0);
-            let Ok(state) = model.solve(c, hint.as_ref(), Policy::MostClosed) else {
-                hint = None;
-                continue;
-            };
+        for (_, state) in along_the_axis(&model, 40) {
+            let c = state.position;
             for dx in [1e-6, 1e-3, 2e-2] {
                 let p = c + Vec2::new(dx, 0.0);
                 let [a, b] = model.solve_mirror_pair(p, &state, Policy::Continue);
@@ -301,7 +306,6 @@ fn a_mirror_pair_is_two_hand_solves() {
                 }
                 pairs += 1;
             }
-            hint = Some(state);
         }
         assert!(pairs > 30, "{name}: {pairs} pairs");
     }

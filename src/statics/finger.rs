@@ -1089,10 +1089,9 @@ impl FingerSolver {
         grid: SeedGrid,
         out: &mut Vec<FingerConfig>,
     ) {
-        // A mode without stops is scanned over nearly the whole turn, as before the stopped modes
-        // were searched: restricted to the joint's range, the fingertip corner's equilibria,
-        // which come in pairs closer than the samples, are caught at other radii (README,
-        // "Speed"). A stopped mode is scanned within the stops.
+        // A mode without stops keeps the whole turn's sample grid (its samples where they always
+        // were, their sin and cos from a table), of which only the part meeting the joint's range
+        // is evaluated ([`Self::scan_span`]). A stopped mode is sampled within the stops.
         let turn = std::f64::consts::PI * 0.98;
         let full_turn = mode.stops == Stops::NONE;
         let (lo, hi) = match full_turn {
@@ -1121,14 +1120,12 @@ impl FingerSolver {
         let at = |i: usize| lo + (hi - lo) * i as f64 / steps as f64;
         let (first, last) = self.scan_span(k, grid, at, steps);
         let mut brackets: Vec<(f64, f64, f64, f64)> = Vec::new();
-        // Sample i: (θ, residual, reach margin).
-        let sample = |i: usize, resid: &mut dyn FnMut(f64, _) -> (Option<f64>, f64)| {
-            let (f, m) = resid(at(i), trig(i));
-            (at(i), f, m)
-        };
-        let mut prev = sample(first, &mut resid);
+        // Each sample: (θ, residual, reach margin).
+        let (f0, m0) = resid(at(first), trig(first));
+        let mut prev = (at(first), f0, m0);
         for i in first + 1..=last {
-            let cur = sample(i, &mut resid);
+            let (f, m) = resid(at(i), trig(i));
+            let cur = (at(i), f, m);
             let mut edge = |good, bad| valid_edge(&mut |x| resid(x, None), good, bad);
             match (prev.1, cur.1) {
                 (Some(fa), Some(fb)) => brackets.push((prev.0, cur.0, fa, fb)),
@@ -1871,12 +1868,13 @@ mod cold_search_tests {
     }
 
     /// The cold search (a 4 × 4 grid within the stops, its starts given up when they stall or
-    /// turn, the stopped modes searched as such) finds the equilibrium that a dense search finds:
-    /// 256 starts over nearly the whole turn, each given the full 60 Newton steps. Three-phalanx
-    /// fingers of the ratio family (R_2 = 0.25 ... 1, R_3 = 0.08 ... 0.83), with and without
-    /// return springs, with a 40° lower stop of the distal joint (a touching phalanx held by its
-    /// stop), objects of 20-90 mm, on and off the axis. (Not with the fingertip corner:
-    /// its equilibria are found by neither search reliably, README "Speed".)
+    /// turn, the stopped modes searched as such, the scans within the stops, the sets out of reach
+    /// skipped) finds the equilibrium that a dense search finds: 256 starts over nearly the whole
+    /// turn, each given the full 60 Newton steps, one-joint scans of 4 × 144 samples over it, no
+    /// set skipped. Three-phalanx fingers of the ratio family (R_2 = 0.25 ... 1, R_3 = 0.08 ...
+    /// 0.83), with and without return springs, with a 40° lower stop of the distal joint (a
+    /// touching phalanx held by its stop), with the fingertip corner (with and without springs),
+    /// objects of 20-90 mm, on and off the axis.
     #[test]
     fn the_cold_search_finds_what_a_dense_search_finds() {
         let reference = SeedGrid {

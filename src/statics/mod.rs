@@ -202,6 +202,17 @@ impl StaticModel {
         (l * l + h * h - b * b).max(0.0).sqrt()
     }
 
+    /// [`NoEquilibrium::BelowPalm`] when an object centred at `position` would enter the palm.
+    fn below_palm(&self, position: Vec2) -> Option<NoEquilibrium> {
+        let palm = self.palm_height_m();
+        (position.y < palm - 1e-9 * self.hand.finger_length_m()).then_some(
+            NoEquilibrium::BelowPalm {
+                y_m: position.y,
+                palm_m: palm,
+            },
+        )
+    }
+
     /// Both fingers on the object at `position`: Eqs. 3-11.
     pub fn solve(
         &self,
@@ -209,12 +220,8 @@ impl StaticModel {
         hint: Option<&HandState>,
         policy: Policy,
     ) -> Result<HandState, NoEquilibrium> {
-        let palm = self.palm_height_m();
-        if position.y < palm - 1e-9 * self.hand.finger_length_m() {
-            return Err(NoEquilibrium::BelowPalm {
-                y_m: position.y,
-                palm_m: palm,
-            });
+        if let Some(below) = self.below_palm(position) {
+            return Err(below);
         }
         let right = self.fingers[1]
             .solve(position, hint.map(|h| &h.right), policy)
@@ -257,11 +264,7 @@ impl StaticModel {
         policy: Policy,
     ) -> [Result<HandState, NoEquilibrium>; 2] {
         let other = mirror(position);
-        let palm = self.palm_height_m();
-        if position.x == 0.0
-            || !self.mirrors(hint)
-            || position.y < palm - 1e-9 * self.hand.finger_length_m()
-        {
+        if position.x == 0.0 || !self.mirrors(hint) || self.below_palm(position).is_some() {
             return [
                 self.solve(position, Some(hint), policy),
                 self.solve(other, Some(hint), policy),
