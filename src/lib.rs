@@ -17,6 +17,7 @@
 //! | orchestration | [`pulltest`] | rig + static curve + comparison + recording, per direction |
 //! | engine-only studies | [`engine`] | the EURON holding test (`accelerate`), friction's F_h(μ), the rig's own ability to grasp |
 //! | design sweeps | [`sweep`] | the static model over many designs, streamed to Parquet, sharded |
+//! | hands nobody has seen | [`campaign`] | the seeded random-hand generator and an independent static reference |
 //! | output | [`report`], [`figures`] | tables, JSON and CSV; the paper's figures |
 //!
 //! The command line (`src/main.rs`, `src/cli/`) only parses, calls these and maps errors to exit
@@ -42,6 +43,7 @@
 // Index loops over phalanges mirror the paper's sums (Σ_j); keep them.
 #![allow(clippy::needless_range_loop)]
 
+pub mod campaign;
 pub mod curve;
 pub mod engine;
 pub mod figures;

@@ -104,7 +104,7 @@ fn a_failing_design_is_a_row_with_its_reason() {
         [
             "ok",
             "invalid_design",
-            "no_grasp_no_equilibrium",
+            "reference_not_grasped",
             "invalid_design"
         ]
     );
@@ -114,9 +114,14 @@ fn a_failing_design_is_a_row_with_its_reason() {
             && error.contains(":7:16: `hand.thickness_mm` = -1.0: must be greater than zero"),
         "{error}"
     );
-    assert_eq!(text(&rows[2][9]), "no grasp equilibrium");
-    // No grasp: Q_grasp is 0 and the hold columns are empty; an invalid design has no numbers.
-    assert_eq!(rows[2][5].f64(), Some(0.0));
+    assert_eq!(
+        text(&rows[2][9]),
+        "the reference object: no grasp equilibrium"
+    );
+    // The paper's hand grasps 12-85 mm but not the 110 mm object: its ability to grasp is the
+    // hand's (design 0's, the same hand, bit for bit), and the hold columns are empty.
+    assert_eq!(rows[2][3..6], rows[0][3..6]);
+    assert!((rows[2][5].f64().unwrap() - 0.6035).abs() < 1e-3);
     assert_eq!(rows[2][6], Cell::Bits(None));
     assert!(rows[1][3..8].iter().all(|c| *c == Cell::Bits(None)));
 }

@@ -6,9 +6,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The stages in data-flow order (README "Layout").
-const ORDER: [&str; 12] = [
+const ORDER: [&str; 13] = [
     "math", "progress", "model", "statics", "rig", "curve", "record", "pulltest", "engine",
-    "sweep", "report", "figures",
+    "sweep", "campaign", "report", "figures",
 ];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {

@@ -16,6 +16,7 @@ fn static_json(s: &RadiusSearch) -> Value {
         "r_min_mm": mm_opt(s.r_min_m),
         "r_max_mm": mm_opt(s.r_max_m),
         "q_grasp": s.q_grasp,
+        "intervals_mm": super::intervals_mm(s),
         "below": s.below.map(|(r, why)| json!({"r_mm": r * 1e3, "reason": why.to_string()})),
         "above": s.above.map(|(r, why)| json!({"r_mm": r * 1e3, "reason": why.to_string()})),
     })

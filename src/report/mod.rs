@@ -17,3 +17,13 @@ pub use junit::junit_xml;
 pub(crate) fn mm(x: f64) -> f64 {
     x * 1e3
 }
+
+/// The runs of graspable radii of a radius search, `[[first_mm, last_mm], ...]`.
+pub(crate) fn intervals_mm(s: &crate::statics::RadiusSearch) -> serde_json::Value {
+    let tidy = |m: f64| crate::math::tidy(m * 1e3);
+    serde_json::json!(s
+        .intervals_m
+        .iter()
+        .map(|(a, b)| [tidy(*a), tidy(*b)])
+        .collect::<Vec<_>>())
+}

@@ -48,6 +48,16 @@ fn point_json(p: &HoldPoint) -> Value {
 }
 
 impl StaticAnalysis {
+    /// `ok` when the reference object is grasped, `reference_not_grasped` when it is not but
+    /// other radii are, `no_grasp` when no radius of the grid is.
+    pub fn status(&self) -> &'static str {
+        match (self.grasp.is_ok(), self.radii.any_graspable()) {
+            (true, _) => "ok",
+            (false, true) => "reference_not_grasped",
+            (false, false) => "no_grasp",
+        }
+    }
+
     /// The JSON object printed by `handrig static --json`.
     pub fn to_json(&self) -> Value {
         let hand = &self.scenario.hand;
@@ -71,7 +81,9 @@ impl StaticAnalysis {
             "r_min_mm": self.radii.r_min_m.map(|r| tidy(mm(r))),
             "r_max_mm": self.radii.r_max_m.map(|r| tidy(mm(r))),
             "q_grasp": self.radii.q_grasp,
+            "intervals_mm": super::intervals_mm(&self.radii),
             "span_mm": mm(hand.span_m()),
+            "status": self.status(),
         });
         if let Err(e) = &self.grasp {
             grasp["no_grasp"] = json!(e.to_string());
@@ -150,6 +162,21 @@ impl StaticAnalysis {
         let _ = writeln!(s, "Q_grasp (%)         {:.0}", 100.0 * self.radii.q_grasp);
         let _ = writeln!(s, "min r_obj (mm)      {}", opt(self.radii.r_min_m));
         let _ = writeln!(s, "max r_obj (mm)      {}", opt(self.radii.r_max_m));
+        if self.radii.intervals_m.len() > 1 {
+            let runs: Vec<String> = self
+                .radii
+                .intervals_m
+                .iter()
+                .map(|(a, b)| format!("{:.0}-{:.0}", mm(*a), mm(*b)))
+                .collect();
+            let _ = writeln!(s, "graspable r (mm)    {} (holes between)", runs.join(", "));
+        }
+        if self.grasp.is_err() && self.radii.any_graspable() {
+            let _ = writeln!(
+                s,
+                "reference radius    not graspable: Q_grasp from the other radii, no hold curves"
+            );
+        }
         if let Some(h) = &self.hold {
             let _ = writeln!(
                 s,

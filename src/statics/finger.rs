@@ -252,20 +252,15 @@ const SEED_GRID_STALL: f64 = 0.9;
 /// duplicate test (10⁻⁷ rad), so distinct roots stay distinct.
 const SEED_GRID_ROUNDING_RAD: f64 = 1.0 / (1u32 << 24) as f64;
 
-/// A grid start is given up when a free angle leaves its joint's range by more than this (rad),
-/// 20°: the grid covers the range between the stops, a root beyond a stop settles onto it, and
-/// the stopped modes are searched as such ([`FingerSolver::cold_stops`]).
-const SEED_GRID_BEYOND_STOPS_RAD: f64 = 20.0 * std::f64::consts::PI / 180.0;
-
 /// How far a damped Newton solve goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Budget {
     /// [`MAX_NEWTON_ITERATIONS`] steps, from a seed near the solution.
     Seeded,
     /// A start of the seed grid: [`SEED_GRID_ITERATIONS`] steps, given up when it stalls
-    /// ([`SEED_GRID_STALL`]) or a free angle leaves its joint's range by more than
-    /// [`SEED_GRID_BEYOND_STOPS_RAD`] (or leaves (−π, π]: a root there would be an in-range
-    /// configuration's angles plus a turn).
+    /// ([`SEED_GRID_STALL`]) or a free angle leaves (−π, π] (a root there would be an in-range
+    /// configuration's angles plus a turn). Never for passing a stop on the way: a path may
+    /// cross a stop and come back to a root between them.
     GridStart,
 }
 
@@ -280,18 +275,16 @@ impl Budget {
 }
 
 /// A grid start's test for giving up ([`Budget::GridStart`]): Σ r² after its last two steps.
-struct GiveUp<'a> {
+struct GiveUp {
     budget: Budget,
     f_hist: [f64; 2],
-    joints: &'a [Joint],
 }
 
-impl<'a> GiveUp<'a> {
-    fn new(budget: Budget, joints: &'a [Joint]) -> GiveUp<'a> {
+impl GiveUp {
+    fn new(budget: Budget) -> GiveUp {
         GiveUp {
             budget,
             f_hist: [f64::INFINITY; 2],
-            joints,
         }
     }
 
@@ -301,14 +294,8 @@ impl<'a> GiveUp<'a> {
             return false;
         }
         let stalled = f0 > SEED_GRID_STALL * self.f_hist[it % 2];
-        let turned = free.iter().any(|&j| {
-            let (lo, hi) = widened_range(
-                &self.joints[j],
-                SEED_GRID_BEYOND_STOPS_RAD,
-                std::f64::consts::PI,
-            );
-            x[j] < lo || x[j] > hi
-        });
+        let pi = std::f64::consts::PI;
+        let turned = free.iter().any(|&j| x[j] <= -pi || x[j] > pi);
         self.f_hist[it % 2] = f0;
         stalled || turned
     }
@@ -347,11 +334,12 @@ struct SeedGrid {
 /// ([`FingerSolver::cold_stops`]).
 const COLD_STOPPED_JOINTS: usize = 2;
 
-/// The cold search's seed grid.
+/// The cold search's seed grid: over the whole turn whatever the stops, so that a root between
+/// the stops is found from the same starts as on a finger without stops.
 const SEED_GRID: SeedGrid = SeedGrid {
     starts: 16,
     budget: Budget::GridStart,
-    within_stops: true,
+    within_stops: false,
     resettle: false,
     scan_samples: FULL_TURN_SAMPLES,
 };
@@ -967,7 +955,7 @@ impl FingerSolver {
         let mut r1 = [0.0; MAX_PHALANGES];
         let mut jac = [[0.0; MAX_PHALANGES]; MAX_PHALANGES];
         let mut dx = [0.0; MAX_PHALANGES];
-        let mut give_up = GiveUp::new(budget, &self.joints);
+        let mut give_up = GiveUp::new(budget);
         for it in 0..budget.iterations() {
             if bufs[cur].cfg.residual < 1e-13 {
                 return Some(done(&mut bufs[cur]));
@@ -1248,11 +1236,17 @@ impl FingerSolver {
 
     /// The least relative margin of the feasibility conditions: F_j > 0 (Eq. 7) and 0 < p_j < l_j
     /// (Eq. 8) for touching phalanges, ε_j > 0 (Eq. 10) for free ones, the centre-line
-    /// fingertip above y = 0 (Eq. 15), and the stops (the rig's rule too): a joint off its stops
+    /// fingertip above y = 0 (Eq. 15) and so every joint beyond the palm's (the finger's centre
+    /// line never passes into the palm: Eq. 15 for the two-phalanx finger, whose only other
+    /// joint a grasp keeps above it; a longer finger folded back over a small object would
+    /// otherwise hold it with a joint inside the palm), and the stops (the rig's rule too): a joint off its stops
     /// lies between them, a joint on a stop is pushed onto it (λ ≥ 0 at the lower stop, ≤ 0 at
     /// the upper). Positive means feasible.
     pub fn margin(&self, cfg: &FingerConfig) -> f64 {
-        let mut m = cfg.tip().y / self.total_length;
+        let mut m = (1..=self.n)
+            .map(|j| cfg.joints[j].y)
+            .fold(f64::INFINITY, f64::min)
+            / self.total_length;
         for j in 0..self.n {
             if cfg.tip && j + 1 == self.n {
                 // The object in the corner's normal cone: beyond the tip and above the face.

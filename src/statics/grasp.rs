@@ -129,13 +129,33 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
     let mut prev2: Option<HandState> = None;
     let mut first_unstable: Option<f64> = None;
     let mut reach = Reach::default();
+    let mut last_y = palm;
     for i in 0..=count {
         let y = (palm + step * i as f64).min(top);
         let cur = model
             .solve(Vec2::new(0.0, y), prev.as_ref(), Policy::MostClosed)
             .ok();
         reach.see(cur.as_ref());
+        // Where the fingers' equilibria begin or end between two samples, the edge is a sample
+        // too: F_c,y may change sign between it and the feasible sample (a root the samples
+        // alone would skip, the first feasible sample already pulling down).
+        let edge = match (prev.filter(|_| i > 0), cur) {
+            (None, Some(c)) if i > 0 => feasible_edge(model, (y, &c), last_y),
+            (Some(p), None) => feasible_edge(model, (p.position.y, &p), y),
+            _ => None,
+        };
+        let edge_found = match (edge, prev.filter(|_| i > 0), cur) {
+            (Some(e), None, Some(c)) if e.force.y > 0.0 && c.force.y <= 0.0 => {
+                free_grasp(model, &e, &c, top)
+            }
+            (Some(e), Some(p), None) if p.force.y > 0.0 && e.force.y <= 0.0 => {
+                free_grasp(model, &p, &e, top)
+            }
+            _ => None,
+        };
+        last_y = y;
         let found = match (cur, prev.filter(|_| i > 0)) {
+            _ if edge_found.is_some() => edge_found,
             (Some(s), _) if i == 0 && s.force.y <= 0.0 => Some(palm_grasp(model, &s).ok_or(y)),
             (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y <= 0.0 => {
                 free_grasp(model, &p, &s, top)
@@ -166,6 +186,23 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         },
         None => NoGrasp::NoEquilibrium,
     })
+}
+
+/// The last feasible hand state on the axis between the feasible sample `good` = (Y, state) and
+/// the infeasible height `bad_y`, by bisection to 1e-9 of the finger length: the edge of the
+/// sample's own branch (each probe continues the nearest feasible state).
+fn feasible_edge(model: &StaticModel, good: (f64, &HandState), bad_y: f64) -> Option<HandState> {
+    let (mut g, mut gs) = (good.0, *good.1);
+    let mut b = bad_y;
+    let tol = 1e-9 * model.hand().finger_length_m();
+    while (b - g).abs() > tol {
+        let mid = 0.5 * (g + b);
+        match model.solve(Vec2::new(0.0, mid), Some(&gs), Policy::Continue) {
+            Ok(s) => (g, gs) = (mid, s),
+            Err(_) => b = mid,
+        }
+    }
+    Some(gs)
 }
 
 /// Whether the fingers touch the object anywhere on the axis, and how near they come if not.
@@ -267,26 +304,65 @@ fn free_grasp(
     })
 }
 
-/// The result of the radius grid search (section 4.2, Eq. 1).
+/// The result of the radius grid search (section 4.2, Eq. 1) over the whole domain of radii.
 #[derive(Clone, Debug)]
 pub struct RadiusSearch {
-    /// The radius the search started from (m).
+    /// The reference radius: the grid's anchor, and the object of the pull test (m).
     pub start_m: f64,
     /// Grid step (m): 1 mm as in the paper.
     pub step_m: f64,
-    /// Smallest radius on the grid with a stable grasp (m), `None` if the start has none.
+    /// The grid's radii: `start_m + k step_m` within (½ step, S_hand / π] (m), increasing.
+    pub radii_m: Vec<f64>,
+    /// Whether each radius of `radii_m` has a stable grasp, or why not.
+    pub outcomes: Vec<Result<(), NoGrasp>>,
+    /// The runs of graspable radii on the grid, as (first, last) (m), increasing. More than one
+    /// when the graspable radii have holes.
+    pub intervals_m: Vec<(f64, f64)>,
+    /// Smallest radius on the grid with a stable grasp (m), `None` if none has one.
     pub r_min_m: Option<f64>,
     /// Largest radius on the grid with a stable grasp (m).
     pub r_max_m: Option<f64>,
-    /// Q_grasp = π (r_max − r_min) / (2L + 2B) (Eq. 1).
+    /// Q_grasp = π (r_max − r_min) / (2L + 2B) (Eq. 1); 0 when no radius is graspable.
     pub q_grasp: f64,
-    /// The first radius below r_min without a grasp, and why (m).
+    /// The grid radius below r_min without a grasp, and why (m); `None` at the grid's end.
     pub below: Option<(f64, NoGrasp)>,
-    /// The first radius above r_max without a grasp, and why (m).
+    /// The grid radius above r_max without a grasp, and why (m).
     pub above: Option<(f64, NoGrasp)>,
 }
 
-/// Grid search for the smallest and largest graspable radii from `start_m` in steps of `step_m`.
+impl RadiusSearch {
+    /// Whether the reference radius (`start_m`) has a stable grasp.
+    pub fn reference_graspable(&self) -> bool {
+        self.radii_m
+            .iter()
+            .zip(&self.outcomes)
+            .any(|(&r, o)| r == self.start_m && o.is_ok())
+    }
+
+    /// Whether some radius of the grid has a stable grasp.
+    pub fn any_graspable(&self) -> bool {
+        self.r_min_m.is_some()
+    }
+}
+
+/// The grid of the radius search: `start_m + k step_m` for every integer k with the radius in
+/// (½ `step_m`, `limit_m`], increasing; the index of `start_m` in it.
+fn radius_grid(start_m: f64, step_m: f64, limit_m: f64) -> (Vec<f64>, usize) {
+    let below = ((start_m - 0.5 * step_m) / step_m).ceil() as i64 - 1;
+    let above = ((limit_m - start_m) / step_m).floor() as i64;
+    let mut radii = Vec::new();
+    for k in -below.max(0)..=above.max(0) {
+        let r = start_m + step_m * k as f64;
+        if r > 0.5 * step_m && (r <= limit_m || k == 0) {
+            radii.push(r);
+        }
+    }
+    let at = radii.iter().position(|&r| r == start_m).unwrap_or(0);
+    (radii, at)
+}
+
+/// Grid search for the graspable radii over the whole domain (0, S_hand / π] in steps of
+/// `step_m`, anchored at `start_m` (section 4.2).
 pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
     let start = find_grasp(&StaticModel::new(hand, start_m));
     radius_search_from(hand, start_m, step_m, &start)
@@ -294,70 +370,108 @@ pub fn radius_search(hand: &Hand, start_m: f64, step_m: f64) -> RadiusSearch {
 
 /// [`radius_search`] given the grasp outcome `start` of the start radius (what
 /// [`find_grasp`] gives for a model of `hand` with an object of radius `start_m`), so that a
-/// caller who has it does not search it twice. The downward and the upward scans are
-/// independent and run in parallel; each is the same sequence of grasp searches as one after
-/// the other, so the numbers are too.
+/// caller who has it does not search it twice. Every radius of the grid is searched: the
+/// reference radius only anchors the grid, so a hand that cannot grasp it still gets its range.
+/// The radii below and above the start are two chains, run in parallel; along each, a radius is
+/// seeded by the last grasp found before it, so the numbers do not depend on the threads.
 pub fn radius_search_from(
     hand: &Hand,
     start_m: f64,
     step_m: f64,
     start: &GraspOutcome,
 ) -> RadiusSearch {
-    let mut out = RadiusSearch {
-        start_m,
-        step_m,
-        r_min_m: None,
-        r_max_m: None,
-        q_grasp: 0.0,
-        below: None,
-        above: None,
-    };
-    let start = match start {
-        Ok(g) => g.state,
-        Err(e) => {
-            out.below = Some((start_m, *e));
-            out.above = Some((start_m, *e));
-            return out;
-        }
-    };
     let limit = hand.span_m() / std::f64::consts::PI;
-    let ((r_min, below), (r_max, above)) = rayon::join(
-        || scan_radii(hand, (start_m, &start), -step_m, |r| r > 0.5 * step_m),
-        || scan_radii(hand, (start_m, &start), step_m, |r| r <= limit),
+    let (radii, at) = radius_grid(start_m, step_m, limit);
+    let seed = start.as_ref().ok().map(|g| g.state);
+    let (mut down, up) = rayon::join(
+        || scan_radii(hand, radii[..at].iter().rev(), seed),
+        || scan_radii(hand, radii[at + 1..].iter(), seed),
     );
-    out.below = below;
-    out.above = above;
-    out.r_min_m = Some(r_min);
-    out.r_max_m = Some(r_max);
-    // Eq. 1: Q_grasp = π Δr_obj / S_hand.
-    out.q_grasp = std::f64::consts::PI * (r_max - r_min) / hand.span_m();
-    out
+    down.reverse();
+    let mut outcomes = down;
+    outcomes.push(start.as_ref().map(|_| ()).map_err(|e| *e));
+    outcomes.extend(up);
+    summarise(hand, start_m, step_m, radii, outcomes)
 }
 
-/// One direction of the radius grid search: from the graspable `start` (radius, grasp state)
-/// in steps of `step_m` (negative: downwards) while `within` the grid's bounds, each radius
-/// seeded by its neighbour's grasp; the last graspable radius and the first that is not, with
-/// the reason.
-fn scan_radii(
+/// The intervals, r_min, r_max, Q_grasp (Eq. 1) and the failures next to the range of a grid's
+/// outcomes.
+fn summarise(
     hand: &Hand,
-    (start_m, start): (f64, &HandState),
+    start_m: f64,
     step_m: f64,
-    within: impl Fn(f64) -> bool,
-) -> (f64, Option<(f64, NoGrasp)>) {
-    let mut last = start_m;
-    let mut seed = *start;
-    for k in 1.. {
-        let r = start_m + step_m * k as f64;
-        if !within(r) {
-            break;
-        }
-        match find_grasp_seeded(&StaticModel::new(hand, r), Some(&seed)) {
-            Ok(g) => {
-                last = r;
-                seed = g.state;
+    radii_m: Vec<f64>,
+    outcomes: Vec<Result<(), NoGrasp>>,
+) -> RadiusSearch {
+    let mut intervals_m: Vec<(f64, f64)> = Vec::new();
+    let mut open: Option<f64> = None;
+    for (i, (&r, o)) in radii_m.iter().zip(&outcomes).enumerate() {
+        match (o.is_ok(), open) {
+            (true, None) => open = Some(r),
+            (false, Some(first)) => {
+                intervals_m.push((first, radii_m[i - 1]));
+                open = None;
             }
-            Err(e) => return (last, Some((r, e))),
+            _ => {}
         }
     }
-    (last, None)
+    if let (Some(first), Some(&last)) = (open, radii_m.last()) {
+        intervals_m.push((first, last));
+    }
+    let r_min_m = intervals_m.first().map(|i| i.0);
+    let r_max_m = intervals_m.last().map(|i| i.1);
+    let failure_at = |r: Option<f64>, side: isize| -> Option<(f64, NoGrasp)> {
+        let i = radii_m.iter().position(|&x| Some(x) == r)? as isize + side;
+        let i = usize::try_from(i).ok()?;
+        Some((*radii_m.get(i)?, *outcomes[i].as_ref().err()?))
+    };
+    let (below, above) = match (r_min_m, r_max_m) {
+        (Some(_), Some(_)) => (failure_at(r_min_m, -1), failure_at(r_max_m, 1)),
+        // Nothing graspable: the reference radius's reason on both sides.
+        _ => {
+            let why = radii_m
+                .iter()
+                .zip(&outcomes)
+                .find(|(&r, _)| r == start_m)
+                .and_then(|(_, o)| o.as_ref().err().copied());
+            (why.map(|w| (start_m, w)), why.map(|w| (start_m, w)))
+        }
+    };
+    let q_grasp = match (r_min_m, r_max_m) {
+        // Eq. 1: Q_grasp = π Δr_obj / S_hand.
+        (Some(lo), Some(hi)) => std::f64::consts::PI * (hi - lo) / hand.span_m(),
+        _ => 0.0,
+    };
+    RadiusSearch {
+        start_m,
+        step_m,
+        radii_m,
+        outcomes,
+        intervals_m,
+        r_min_m,
+        r_max_m,
+        q_grasp,
+        below,
+        above,
+    }
+}
+
+/// One chain of the radius grid search: each radius of `radii` in turn, seeded by the last grasp
+/// found along the chain (`seed` before the first); whether each has a stable grasp, or why not.
+fn scan_radii<'a>(
+    hand: &Hand,
+    radii: impl Iterator<Item = &'a f64>,
+    mut seed: Option<HandState>,
+) -> Vec<Result<(), NoGrasp>> {
+    radii
+        .map(
+            |&r| match find_grasp_seeded(&StaticModel::new(hand, r), seed.as_ref()) {
+                Ok(g) => {
+                    seed = Some(g.state);
+                    Ok(())
+                }
+                Err(e) => Err(e),
+            },
+        )
+        .collect()
 }

@@ -14,6 +14,9 @@ use crate::statics::NoGrasp;
 pub enum Status {
     /// Evaluated: it grasps the object.
     Ok,
+    /// The design grasps some radii of the grid (its Q_grasp, r_min and r_max are given) but
+    /// not the reference object, so it has no hold curves and no Q_hold.
+    ReferenceNotGrasped,
     /// The design is not a valid scenario (e.g. a negative length).
     InvalidDesign,
     /// No grasp: [`NoGrasp::OnlyUnstable`].
@@ -33,6 +36,7 @@ impl Status {
     pub fn as_str(&self) -> &'static str {
         match self {
             Status::Ok => "ok",
+            Status::ReferenceNotGrasped => "reference_not_grasped",
             Status::InvalidDesign => "invalid_design",
             Status::NoGraspOnlyUnstable => "no_grasp_only_unstable",
             Status::NoGraspNoEquilibrium => "no_grasp_no_equilibrium",
@@ -56,11 +60,11 @@ impl Status {
 /// The static model's numbers of one scenario, as `handrig static --json` reports them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DesignMetrics {
-    /// r_min (mm); `None` when the scenario's object has no grasp.
+    /// r_min (mm); `None` when no radius of the grid has a grasp.
     pub r_min_mm: Option<f64>,
     /// r_max (mm).
     pub r_max_mm: Option<f64>,
-    /// Q_grasp (Eq. 1); 0 without a grasp.
+    /// Q_grasp (Eq. 1) over the whole grid of radii; 0 when no radius has a grasp.
     pub q_grasp: f64,
     /// The refined F_h per direction (N); empty without a grasp.
     pub f_h_refined_n: Vec<f64>,
@@ -147,6 +151,10 @@ impl Sweep {
         });
         let (metrics, status, error) = match run {
             Ok(Ok(m)) => match m.no_grasp {
+                Some(reason) if m.r_min_mm.is_some() => {
+                    let why = format!("the reference object: {reason}");
+                    (Some(m), Status::ReferenceNotGrasped, Some(why))
+                }
                 Some(reason) => (Some(m), Status::of(&reason), Some(reason.to_string())),
                 None => (Some(m), Status::Ok, None),
             },

@@ -121,11 +121,19 @@ impl<'a> PullLine<'a> {
         let (g0, s0) = self.g(u, v0, hint)?;
         let tiny = 1e-12 * self.fscale;
         if g0.abs() <= tiny {
+            // A root where the guess is: on the symmetry axis at 90°, every state's, by
+            // symmetry. Its stability across the pull is not known from a secant: a pitchfork
+            // turns the symmetric equilibrium into a saddle, from which the object slips sideways
+            // (Eq. 18 asks for the stable root), so dg/dv is measured.
+            let slope = self.across_slope(u, v0, &s0);
+            if slope >= 0.0 {
+                return Err(TrackError::Fold);
+            }
             return Ok(Tracked {
                 v: v0,
                 state: s0,
                 palm_n: 0.0,
-                dg_dv: slope_hint,
+                dg_dv: slope,
             });
         }
         if let Some(t) = self.secant(u, (v0, g0, &s0), slope_hint, v_guess, window, (vmin, vmax)) {
@@ -170,6 +178,31 @@ impl<'a> PullLine<'a> {
             fa = fb;
             sa = sb;
             step *= 2.0;
+        }
+    }
+
+    /// dg/dv at the root (u, v) with state `state` (where g = 0), by differences of 10⁻⁶ L that
+    /// follow its contacts: central, one-sided where one side has no equilibrium, NaN where
+    /// neither has. The two sides are a mirror pair on the 90° line (one finger solve per side
+    /// when the state is its own mirror image).
+    fn across_slope(&self, u: f64, v: f64, state: &HandState) -> f64 {
+        let d = 1e-6 * self.model.hand().finger_length_m();
+        let [plus, minus] =
+            self.model
+                .solve_mirror_pair(self.position(u, v + d), state, Policy::Continue);
+        let (plus, minus) = match minus {
+            Ok(m) if m.position == self.position(u, v - d) => (plus.ok(), Some(m)),
+            _ => (
+                self.g(u, v + d, state).ok().map(|(_, s)| s),
+                self.g(u, v - d, state).ok().map(|(_, s)| s),
+            ),
+        };
+        let g = |s: &HandState| s.force.dot(&self.ev);
+        match (plus, minus) {
+            (Some(p), Some(m)) => (g(&p) - g(&m)) / (2.0 * d),
+            (Some(p), None) => g(&p) / d,
+            (None, Some(m)) => -g(&m) / d,
+            (None, None) => f64::NAN,
         }
     }
 
