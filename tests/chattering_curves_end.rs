@@ -1,9 +1,10 @@
 //! A hold curve that alternates between two distant finger configurations, each infeasible
 //! within nanometres of being entered, ends as `CurveEnd::Chatter` instead of creeping on in
-//! nanometre steps for hours. The three-phalanx hand with its fingertip corner holding has such
-//! directions next to its weakest one (the weakest-direction search used to hang on one, W =
-//! 0.6915°, until the events were located by the margins; now W = 0.603° is one): its right
-//! finger flips between a flat-face and a tip-corner configuration at u = 68.55 mm.
+//! nanometre steps for hours. The three-phalanx hand with its fingertip corner holding had such
+//! directions next to its weakest one (W = 0.603°: its right finger flipped between a flat-face
+//! and a tip-corner configuration at u = 68.55 mm) while its fingers could pass a joint into the
+//! palm; with every joint held above the palm, a scan of every direction in steps of 0.005° finds
+//! none. The directions around the old one now end as the others do, with continuous F_h.
 
 mod common;
 
@@ -27,37 +28,29 @@ fn three_phalanx_with_corner() -> Scenario {
 }
 
 #[test]
-fn a_curve_that_flips_between_two_finger_configurations_ends_as_chatter() {
+fn the_curves_around_the_direction_that_used_to_chatter_end_and_agree() {
     let s = three_phalanx_with_corner();
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let grasp = find_grasp(&model).unwrap();
     let opts = HoldOptions::for_scenario(&s);
-    // A direction that chatters (found by a scan of 0.6-0.8° in steps of 0.0005°: the only
-    // one of 400). Should the solver's last bits move, this exact direction may no longer
-    // chatter: find the new one by such a scan.
-    let w = 0.603_f64.to_radians();
-    let curve = hold_curve(&model, &grasp, w, &opts);
-    assert_eq!(
-        curve.end,
-        CurveEnd::Chatter,
-        "ends at u = {} m",
-        curve.u_end_m
-    );
-    assert!(
-        curve.u_end_m > 0.068 && curve.u_end_m < 0.069,
-        "u_end = {} m",
-        curve.u_end_m
-    );
-    // Its F_h is its neighbours': the chatter starts well past the peak.
-    for dw in [-1e-6, 1e-6] {
-        let near = hold_curve(&model, &grasp, w + dw, &opts);
-        assert_ne!(near.end, CurveEnd::Chatter);
+    let mut last: Option<f64> = None;
+    for k in 0..=60 {
+        let w_deg = 0.55 + 0.005 * k as f64;
+        let curve = hold_curve(&model, &grasp, w_deg.to_radians(), &opts);
+        assert_ne!(curve.end, CurveEnd::Chatter, "W = {w_deg}°");
         assert!(
-            (curve.f_h_refined_n - near.f_h_refined_n).abs() < 1e-3,
-            "F_h {} N, at W {dw:+e} rad {} N",
-            curve.f_h_refined_n,
-            near.f_h_refined_n
+            curve.u_end_m > 0.068,
+            "W = {w_deg}°: ends at {} m",
+            curve.u_end_m
         );
+        if let Some(f) = last {
+            assert!(
+                (curve.f_h_refined_n - f).abs() < 1e-3 * f,
+                "W = {w_deg}°: F_h {} N after {f} N",
+                curve.f_h_refined_n
+            );
+        }
+        last = Some(curve.f_h_refined_n);
     }
 }
 

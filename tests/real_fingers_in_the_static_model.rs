@@ -12,12 +12,19 @@ fn scenario(name: &str) -> Scenario {
     Scenario::from_file(Path::new(&format!("scenarios/{name}.toml"))).unwrap()
 }
 
+/// The curves at 30°, 60° and 90°, the 90° one followed along the symmetry axis to its end at the
+/// fingertip (the paper's Fig. 5), past its sideways instability: the stops and the tip corner
+/// are engaged late in that pull.
 fn curves(hand: &Hand, radius_m: f64) -> Vec<HoldCurve> {
     let model = StaticModel::new(hand, radius_m);
     let g = find_grasp(&model).unwrap();
+    let opts = HoldOptions {
+        past_sideways_instability: true,
+        ..HoldOptions::default()
+    };
     [30.0f64, 60.0, 90.0]
         .iter()
-        .map(|w| hold_curve(&model, &g, w.to_radians(), &HoldOptions::default()))
+        .map(|w| hold_curve(&model, &g, w.to_radians(), &opts))
         .collect()
 }
 

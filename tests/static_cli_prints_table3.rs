@@ -94,7 +94,9 @@ fn the_table_shows_the_paper_rows_and_csv_curves_are_written() {
     let rows: Vec<Vec<String>> = lines
         .map(|l| l.split(',').map(str::to_string).collect())
         .collect();
-    assert!(rows.len() > 100);
+    // Samples 1 mm apart to the curve's end (the 90° curve's sideways instability near 88 mm),
+    // the events between.
+    assert!(rows.len() > 85, "{} rows", rows.len());
     assert!(rows.iter().all(|r| r.len() == header.len()));
     assert_eq!(rows[0][6], "start");
     assert_eq!(rows.last().unwrap()[6], "end");

@@ -61,12 +61,18 @@ fn pull_model(model: &StaticModel) -> StaticModel {
     model.for_pull(&find_grasp(model).expect("stable grasp").state)
 }
 
-/// States of many contact types: the points of the hold curves in several directions.
+/// States of many contact types: the points of the hold curves in several directions (the 90°
+/// one followed along the symmetry axis to the fingertip, past its sideways instability, where
+/// the contact reaches the tip corner).
 fn sampled_states(model: &StaticModel) -> Vec<HandState> {
     let g = find_grasp(model).expect("stable grasp");
     let mut out = Vec::new();
+    let opts = HoldOptions {
+        past_sideways_instability: true,
+        ..HoldOptions::default()
+    };
     for w in [20.0f64, 45.0, 90.0, 120.0, 150.0] {
-        let c = hold_curve(model, &g, w.to_radians(), &HoldOptions::default());
+        let c = hold_curve(model, &g, w.to_radians(), &opts);
         // (not the end point: it sits exactly on a feasibility boundary)
         out.extend(
             c.points

@@ -1,10 +1,13 @@
 //! Both paper hands reproduce every entry of Table 3 at the precision the paper prints
-//! (Kragten & Herder 2010), and the π/2 curve of the two-phalanx hand ends where the fingers are
-//! straight with the contact at the tip.
+//! (Kragten & Herder 2010), and the π/2 curve of the two-phalanx hand, followed along the
+//! symmetry axis as the paper's Fig. 5 does, ends where the fingers are straight with the contact
+//! at the tip; by default it ends earlier, where that symmetric equilibrium turns unstable
+//! sideways (past its peak: F_h is the same).
 
-use handrig::statics::hold::CurveEnd;
-use handrig::Scenario;
+use handrig::statics::grasp::find_grasp;
+use handrig::statics::hold::{hold_curve, CurveEnd, HoldOptions};
 use handrig::{analyse, StaticAnalysis, StaticRequest};
+use handrig::{Scenario, StaticModel};
 use std::path::Path;
 
 struct Table3 {
@@ -102,8 +105,17 @@ fn three_phalanx_hand_matches_table3() {
 fn two_phalanx_pull_at_right_angle_ends_with_straight_fingers_and_contact_at_the_tip() {
     let a = run("scenarios/two_phalanx.toml");
     let hand = &a.scenario.hand;
-    let curve = &a.hold.as_ref().unwrap().curves[2];
+    let default = &a.hold.as_ref().unwrap().curves[2];
+    assert_eq!(default.end, CurveEnd::Sideways);
+    let model = StaticModel::new(hand, a.scenario.object_radius_m);
+    let opts = HoldOptions {
+        past_sideways_instability: true,
+        ..HoldOptions::for_scenario(&a.scenario)
+    };
+    let grasp = find_grasp(&model).unwrap();
+    let curve = &hold_curve(&model, &grasp, std::f64::consts::FRAC_PI_2, &opts);
     assert_eq!(curve.end, CurveEnd::NoFingerEquilibrium);
+    assert!(default.u_end_m < curve.u_end_m && default.f_h_refined_n == curve.f_h_refined_n);
     let last = curve.points.last().unwrap();
     // Closed form: Y = sqrt(L² + (r + t)² − B²).
     let l = hand.finger_length_m();

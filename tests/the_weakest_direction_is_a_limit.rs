@@ -46,11 +46,13 @@ fn assert_limit_is_infimum(file: &str, model: &StaticModel, g: &Grasp, w: &Weake
         "{file}: {near} vs {}",
         w.infimum_n
     );
-    // The mirror image: pulled the other way along the palm, the same force (Eq. 4).
+    // The mirror image: pulled the other way along the palm, the same force (Eq. 4), to the
+    // precision of a peak at the curve's end (located to event_tol_m, 1 nm: a few 1e-9 N here).
     let mirrored = hold_curve(model, g, std::f64::consts::PI, &opts).f_h_refined_n;
     assert!(
-        (mirrored - w.infimum_n).abs() < 1e-9 * w.infimum_n.max(1.0),
-        "{file}"
+        (mirrored - w.infimum_n).abs() < 1e-7 * w.infimum_n.max(1.0),
+        "{file}: {mirrored} N against {} N",
+        w.infimum_n
     );
     assert!((w.q_hold_infimum - w.infimum_n / s.hand.force_scale_n()).abs() < 1e-15);
 }

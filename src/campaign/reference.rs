@@ -846,6 +846,20 @@ impl ReferenceModel {
 
     /// The free grasps: roots of F_c,y(Y) = 0 on the axis (Eq. 13) going from + to −, above
     /// the palm (Eq. 14), with both eigenvalues of K negative (trace < 0, det > 0).
+    /// The last height between `good` (a feasible most-closed finger) and `bad` (none) that has
+    /// one, by bisection, and F_c,y there.
+    fn axis_edge(&self, good: f64, bad: f64) -> Option<(f64, f64)> {
+        let (mut g, mut b) = (good, bad);
+        for _ in 0..60 {
+            let m = 0.5 * (g + b);
+            match self.axis_force(m).is_some() {
+                true => g = m,
+                false => b = m,
+            }
+        }
+        self.axis_force(g).map(|r| (g, r.0))
+    }
+
     fn free_grasps(&self) -> Vec<ReferenceGrasp> {
         let b = self.half_palm_m;
         let (lo, step) = (self.rho_m, self.finger_length_m() / 400.0);
@@ -859,8 +873,19 @@ impl ReferenceModel {
             .collect();
         let mut out = Vec::new();
         for w in scan.windows(2) {
-            let ((ya, Some(fa)), (yb, Some(fb))) = (w[0], w[1]) else {
-                continue;
+            // Where the finger stops (or starts) being feasible between two samples, the edge
+            // is the other end of the window: a root may lie between it and the feasible sample.
+            let ((ya, fa), (yb, fb)) = match (w[0], w[1]) {
+                ((ya, Some(fa)), (yb, Some(fb))) => ((ya, fa), (yb, fb)),
+                ((ya, Some(fa)), (yb, None)) => match self.axis_edge(ya, yb) {
+                    Some(e) => ((ya, fa), e),
+                    None => continue,
+                },
+                ((ya, None), (yb, Some(fb))) => match self.axis_edge(yb, ya) {
+                    Some(e) => (e, (yb, fb)),
+                    None => continue,
+                },
+                _ => continue,
             };
             if !(fa > 0.0 && fb <= 0.0) {
                 continue;
@@ -1077,18 +1102,19 @@ impl ReferenceModel {
             e_u,
             e_v,
         };
-        let f0 = 2.0 * grasp.finger.force_on_object_n.y * Vec2::y().dot(&e_u);
-        let start = HoldPoint {
-            u: 0.0,
+        // The start through `hold_point`, so that a palm grasp's reaction is counted (F = 0 there).
+        let fc = Vec2::new(0.0, 2.0 * grasp.finger.force_on_object_n.y);
+        let e0 = Eval {
             v: 0.0,
+            f_v: fc.dot(&e_v),
+            force: fc,
             hand: HandState {
                 right: grasp.finger.clone(),
                 left: grasp.finger.clone(),
             },
-            on_palm: grasp.on_palm,
-            slope: e_v.dot(&(grasp.stiffness * e_v)),
-            force: -f0,
         };
+        let slope = e_v.dot(&(grasp.stiffness * e_v));
+        let start = self.hold_point(&pull, 0.0, e0, grasp.on_palm, slope);
         let travel = 2.0 * (self.finger_length_m() + self.half_palm_m) + self.radius_m;
         let (points, end) = self.hold_run(&pull, &start, HOLD_STEP_M, travel);
         let sampled = points

@@ -297,10 +297,14 @@ fn peak_checks(
 /// End reasons that differ by design and are paired: the static model's fold, where the stable
 /// equilibrium across the pull vanishes, is where the rig's object snaps sideways (or, without
 /// a snap, is released); the static curve's end at a fingertip is the rig's release or snap, and
-/// so is its chatter between two finger configurations (a snap-through).
-pub const PAIRED_ENDS: [(&str, &str); 6] = [
+/// so is its chatter between two finger configurations (a snap-through). The static model's
+/// sideways instability of the 90° pull is a stated exception: a symmetric rig has nothing to
+/// break the symmetry and goes on along the axis, so its end may lie beyond (never before) it.
+pub const PAIRED_ENDS: [(&str, &str); 8] = [
     ("fold", "snap"),
     ("fold", "released"),
+    ("sideways", "snap"),
+    ("sideways", "released"),
     ("no_finger_equilibrium", "released"),
     ("no_finger_equilibrium", "snap"),
     ("chatter", "snap"),
@@ -332,13 +336,31 @@ fn end_checks(checks: &mut Checks, a: &Shape, b: &Shape, tol: &Tolerances) {
         _ => "end (mm)".to_string(),
     };
     let end_tol = end_tolerance(a, b, tol);
-    checks.push_mm(
-        Feature::End,
-        label,
-        Some(a.end_u_m),
-        Some(b.end_u_m),
-        end_tol,
-    );
+    match (ra, rb) {
+        (Some("sideways"), Some(y)) if paired("sideways", y) => {
+            // The stated exception: the test curve goes on past the sideways instability, or
+            // ends within the paired tolerance of it.
+            let what = format!(
+                "end (mm), sideways paired with {y}: the symmetric rig may go on past the static model's sideways instability (stated exception)"
+            );
+            let d = (b.end_u_m - a.end_u_m).min(0.0) * 1e3;
+            let mm = |x: f64| Some(x * 1e3);
+            checks.push(
+                Feature::End,
+                what,
+                (mm(a.end_u_m), mm(b.end_u_m)),
+                Some(d),
+                end_tol * 1e3,
+            );
+        }
+        _ => checks.push_mm(
+            Feature::End,
+            label,
+            Some(a.end_u_m),
+            Some(b.end_u_m),
+            end_tol,
+        ),
+    }
     if let (Some(x), Some(y)) = (ra, rb) {
         let paired = paired(x, y);
         let what = if x == y {

@@ -24,6 +24,13 @@ const TIP_BIT: u32 = 1 << 26;
 const FLOOR_BIT: u32 = 1 << 27;
 /// The radius of a fingertip's point (m): small against the phalanges, large against f32.
 const TIP_RADIUS_M: f32 = 1e-4;
+/// How every collider of the object, the phalanges and the palm combines its friction with the
+/// other's: the smaller coefficient. A rolling disc (`disc_friction`) rolls on its phalanx (the
+/// same coefficient) and slides frictionless on the palm (0), as the contact model says: a disc
+/// pressed onto two surfaces cannot roll on both, and with the rule Max (which wins over the
+/// palm's Min in rapier) the palm held a grasp resting on it by the disc's friction. Under the
+/// Coulomb model each pair's coefficient is the scenario's (the disc's is the larger one).
+const FRICTION_RULE: CoefficientCombineRule = CoefficientCombineRule::Min;
 
 pub(super) fn v2(v: Vector) -> Vec2 {
     Vec2::new(v.x as f64, v.y as f64)
@@ -148,8 +155,10 @@ impl<'a> Builder<'a> {
     }
 
     /// The palm: a fixed plate whose surface is y = t_p, between the proximal joints, touching
-    /// only the object, without friction except under the Coulomb model (rule Min: the object's
-    /// coefficient is never the smaller one, so the palm's holds).
+    /// only the object, without friction except under the Coulomb model. Every collider of the
+    /// rig that touches it combines by the rule Min ([`FRICTION_RULE`]), so the palm's
+    /// coefficient holds: the rolling discs slide on it frictionless, the Coulomb disc's
+    /// coefficient is never the smaller one.
     fn palm(&mut self) -> (RigidBodyHandle, ColliderHandle) {
         let b = self.hand.half_palm_width_m as f32;
         let t = self.hand.thickness_m as f32;
@@ -157,7 +166,7 @@ impl<'a> Builder<'a> {
         let collider = self.world.insert_collider(
             ColliderBuilder::cuboid(b, t)
                 .friction(self.friction.1)
-                .friction_combine_rule(CoefficientCombineRule::Min)
+                .friction_combine_rule(FRICTION_RULE)
                 .collision_groups(groups(PALM_BIT, OBJECT_BIT)),
             Some(palm),
         );
@@ -217,10 +226,10 @@ impl<'a> Builder<'a> {
             // The start pose inside the joint's stops.
             let theta = pose.map_or(0.0, |p| p[f][j]);
             phi += theta.clamp(joint.min_rad, joint.max_rad) as f32;
-            let (friction, rule) = if self.rolling {
-                (self.spec.disc_friction as f32, CoefficientCombineRule::Max)
+            let friction = if self.rolling {
+                self.spec.disc_friction as f32
             } else {
-                (self.friction.0, CoefficientCombineRule::Min)
+                self.friction.0
             };
             let (body, col) = self.world.insert(
                 RigidBodyBuilder::dynamic()
@@ -232,7 +241,7 @@ impl<'a> Builder<'a> {
                     .translation(Vector::new(s * l / 2.0, 0.0))
                     .density(self.density)
                     .friction(friction)
-                    .friction_combine_rule(rule)
+                    .friction_combine_rule(FRICTION_RULE)
                     .collision_groups(groups(
                         (1 << k) | FINGER_BITS[f],
                         (if self.rolling { 1 << k } else { OBJECT_BIT })
@@ -264,7 +273,8 @@ impl<'a> Builder<'a> {
     }
 
     /// The object at `start`: rolling discs on an axle (the axle carries the mass; each disc is
-    /// thin, turns freely and touches only its own phalanx and the palm), or one disc that does
+    /// thin, turns freely and touches only its own phalanx, on which it rolls, and the palm, on
+    /// which it slides frictionless: [`FRICTION_RULE`]), or one disc that does
     /// not turn, frictionless or with Coulomb friction (its own coefficient is the larger of the
     /// phalanges' and the palm's, so that with the rule Min each pair's coefficient is the
     /// scenario's). Returns the body the carriage holds, the colliders and the discs.
@@ -286,7 +296,7 @@ impl<'a> Builder<'a> {
                 ColliderBuilder::ball(r)
                     .density(self.density)
                     .friction(self.friction.0.max(self.friction.1))
-                    .friction_combine_rule(CoefficientCombineRule::Min)
+                    .friction_combine_rule(FRICTION_RULE)
                     .collision_groups(groups(OBJECT_BIT, all_phalanx_bits | PALM_BIT)),
             );
             return (body, vec![col], Vec::new());
@@ -304,7 +314,7 @@ impl<'a> Builder<'a> {
                 ColliderBuilder::ball(r)
                     .density(self.density / (2 * self.n) as f32)
                     .friction(self.spec.disc_friction as f32)
-                    .friction_combine_rule(CoefficientCombineRule::Max)
+                    .friction_combine_rule(FRICTION_RULE)
                     .collision_groups(groups((1 << k) | OBJECT_BIT, (1 << k) | PALM_BIT)),
             );
             self.world.insert_impulse_joint(

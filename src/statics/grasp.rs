@@ -124,49 +124,18 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
     }
     // 2 mm for the paper's hands; never more than 10 000 points.
     let step = (model.hand().finger_length_m() / 80.0).max((top - palm) / 1e4);
-    let count = ((top - palm) / step).ceil() as usize;
     let mut prev: Option<HandState> = seed.copied();
     let mut prev2: Option<HandState> = None;
     let mut first_unstable: Option<f64> = None;
     let mut reach = Reach::default();
-    let mut last_y = palm;
-    for i in 0..=count {
-        let y = (palm + step * i as f64).min(top);
+    let (mut y, mut last_y, mut first, mut i) = (palm, palm, true, 0usize);
+    loop {
         let cur = model
             .solve(Vec2::new(0.0, y), prev.as_ref(), Policy::MostClosed)
             .ok();
         reach.see(cur.as_ref());
-        // Where the fingers' equilibria begin or end between two samples, the edge is a sample
-        // too: F_c,y may change sign between it and the feasible sample (a root the samples
-        // alone would skip, the first feasible sample already pulling down).
-        let edge = match (prev.filter(|_| i > 0), cur) {
-            (None, Some(c)) if i > 0 => feasible_edge(model, (y, &c), last_y),
-            (Some(p), None) => feasible_edge(model, (p.position.y, &p), y),
-            _ => None,
-        };
-        let edge_found = match (edge, prev.filter(|_| i > 0), cur) {
-            (Some(e), None, Some(c)) if e.force.y > 0.0 && c.force.y <= 0.0 => {
-                free_grasp(model, &e, &c, top)
-            }
-            (Some(e), Some(p), None) if p.force.y > 0.0 && e.force.y <= 0.0 => {
-                free_grasp(model, &p, &e, top)
-            }
-            _ => None,
-        };
-        last_y = y;
-        let found = match (cur, prev.filter(|_| i > 0)) {
-            _ if edge_found.is_some() => edge_found,
-            (Some(s), _) if i == 0 && s.force.y <= 0.0 => Some(palm_grasp(model, &s).ok_or(y)),
-            (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y <= 0.0 => {
-                free_grasp(model, &p, &s, top)
-            }
-            // F_c,y dips towards zero between samples without changing sign: near the largest
-            // graspable radius the stable and the unstable equilibrium lie within one step.
-            (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y > p.force.y => prev2
-                .filter(|q| q.force.y > p.force.y)
-                .and_then(|q| dip_grasp(model, &q, &p, &s, top)),
-            _ => None,
-        };
+        let before = prev.filter(|_| !first);
+        let found = axis_sample(model, (before.as_ref(), prev2.as_ref()), (y, cur), last_y);
         match found {
             Some(Ok(g)) => return Ok(g),
             Some(Err(y_unstable)) => {
@@ -174,7 +143,13 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
             }
             None => {}
         }
-        prev2 = prev.filter(|_| i > 0);
+        if y >= top {
+            break;
+        }
+        (last_y, first) = (y, false);
+        i += 1;
+        y = (palm + step * i as f64).min(top);
+        prev2 = before;
         prev = cur;
     }
     if let Some(no_reach) = reach.never_touched() {
@@ -186,6 +161,47 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         },
         None => NoGrasp::NoEquilibrium,
     })
+}
+
+/// What the axis walk finds at the sample `cur` = (Y, state) after `before` (and the one before
+/// it), the previous sample at `last_y`: the palm grasp at the palm (Eqs. 16-17), a free
+/// equilibrium where F_c,y changes sign from pushing up to pulling down (Eq. 13, stable or its
+/// Y), or where it dips towards zero between samples. Where the fingers' equilibria begin or
+/// end between two samples, the edge is a sample too: F_c,y may change sign between it and the
+/// feasible sample (a root the samples alone would skip, the first feasible sample already
+/// pulling down).
+fn axis_sample(
+    model: &StaticModel,
+    (before, before2): (Option<&HandState>, Option<&HandState>),
+    (y, cur): (f64, Option<HandState>),
+    last_y: f64,
+) -> Option<Result<Grasp, f64>> {
+    let top = model.reach_height_m();
+    let first = y == model.palm_height_m();
+    let edge = match (before, cur) {
+        (None, Some(c)) if !first => feasible_edge(model, (y, &c), last_y),
+        (Some(p), None) => feasible_edge(model, (p.position.y, p), y),
+        _ => None,
+    };
+    match (edge, before, cur) {
+        (Some(e), None, Some(c)) if e.force.y > 0.0 && c.force.y <= 0.0 => {
+            return free_grasp(model, &e, &c, top);
+        }
+        (Some(e), Some(p), None) if p.force.y > 0.0 && e.force.y <= 0.0 => {
+            return free_grasp(model, p, &e, top);
+        }
+        _ => {}
+    }
+    match (cur, before) {
+        (Some(s), _) if first && s.force.y <= 0.0 => Some(palm_grasp(model, &s).ok_or(y)),
+        (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y <= 0.0 => free_grasp(model, p, &s, top),
+        // F_c,y dips towards zero between samples without changing sign: near the largest
+        // graspable radius the stable and the unstable equilibrium lie within one step.
+        (Some(s), Some(p)) if p.force.y > 0.0 && s.force.y > p.force.y => before2
+            .filter(|q| q.force.y > p.force.y)
+            .and_then(|q| dip_grasp(model, q, p, &s, top)),
+        _ => None,
+    }
 }
 
 /// The last feasible hand state on the axis between the feasible sample `good` = (Y, state) and
@@ -346,13 +362,21 @@ impl RadiusSearch {
 }
 
 /// The grid of the radius search: `start_m + k step_m` for every integer k with the radius in
-/// (½ `step_m`, `limit_m`], increasing; the index of `start_m` in it.
+/// (½ `step_m`, `limit_m`], increasing; the index of `start_m` in it. When the start is a
+/// multiple of the step (65 mm on the 1 mm grid), each radius is its own multiple, `n step_m`,
+/// so that the grid's radii, bit for bit, do not depend on the reference radius.
 fn radius_grid(start_m: f64, step_m: f64, limit_m: f64) -> (Vec<f64>, usize) {
     let below = ((start_m - 0.5 * step_m) / step_m).ceil() as i64 - 1;
     let above = ((limit_m - start_m) / step_m).floor() as i64;
+    let n0 = (start_m / step_m).round();
+    let multiple = (start_m - n0 * step_m).abs() <= 1e-9 * step_m;
     let mut radii = Vec::new();
     for k in -below.max(0)..=above.max(0) {
-        let r = start_m + step_m * k as f64;
+        let r = match (k, multiple) {
+            (0, _) => start_m,
+            (_, true) => (n0 + k as f64) * step_m,
+            (_, false) => start_m + step_m * k as f64,
+        };
         if r > 0.5 * step_m && (r <= limit_m || k == 0) {
             radii.push(r);
         }

@@ -38,6 +38,11 @@ pub struct HoldOptions {
     /// only to know that F_h exceeds it (the weakest direction's grid). The curve then ends
     /// [`CurveEnd::AboveBound`] and its F_h is a lower bound. `None`: to its end.
     pub stop_above_n: Option<f64>,
+    /// Follow the 90° pull's symmetric equilibrium past the point where it turns unstable
+    /// sideways ([`CurveEnd::Sideways`]), as the paper's Fig. 5 curves do: to the fingertip, the
+    /// fingers straight at the end. By default the curve ends there: Eq. 18 asks for the stable
+    /// root across the pull.
+    pub past_sideways_instability: bool,
 }
 
 impl HoldOptions {
@@ -58,6 +63,7 @@ impl Default for HoldOptions {
             max_travel_m: 1.0,
             event_tol_m: 1e-9,
             stop_above_n: None,
+            past_sideways_instability: false,
         }
     }
 }
@@ -120,6 +126,10 @@ pub enum CurveEnd {
     NoFingerEquilibrium,
     /// The stable equilibrium across the pull direction vanished (a fold in v).
     Fold,
+    /// The equilibrium on the symmetry axis, pulled straight out at 90°, turned unstable across
+    /// the pull (a pitchfork: dF_c,x/dX changed sign), so the object slips sideways. A perfectly
+    /// symmetric rig has nothing to break the symmetry and may go on along the axis.
+    Sideways,
     /// The object would have to enter the palm.
     Palm,
     /// The configured maximum travel was reached.
@@ -144,6 +154,7 @@ pub const TRUSTED_FAILURE_M: f64 = 1e-6;
 fn end_of(e: &TrackError) -> CurveEnd {
     match e {
         TrackError::Fold => CurveEnd::Fold,
+        TrackError::Sideways => CurveEnd::Sideways,
         TrackError::NoEquilibrium(NoEquilibrium::BelowPalm { .. }) => CurveEnd::Palm,
         TrackError::NoEquilibrium(_) => CurveEnd::NoFingerEquilibrium,
     }
@@ -158,7 +169,7 @@ pub const CHATTER_CHANGES: u32 = 16;
 pub const CHATTER_SPAN: f64 = 1e3;
 
 impl std::fmt::Display for CurveEnd {
-    /// The serde name: `fold`, `no_finger_equilibrium`, `palm`, `max_travel`, `chatter`,
+    /// The serde name: `fold`, `sideways`, `no_finger_equilibrium`, `palm`, `max_travel`, `chatter`,
     /// `above_bound`.
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         crate::model::write_serde_name(self, f)
@@ -216,7 +227,7 @@ pub fn hold_curve(
 ) -> HoldCurve {
     // From the settled grasp on, an elastic or locked cable holds its take-up.
     let model = &model.for_pull(&grasp.state);
-    let line = PullLine::new(model, grasp, angle_rad);
+    let line = PullLine::new(model, grasp, angle_rad, !opts.past_sideways_instability);
     let mut walk = Walk::start(&line, grasp, opts);
     let end = loop {
         if let Some(end) = walk.advance() {
@@ -410,6 +421,14 @@ impl<'a> Walk<'a> {
             t_s: None,
         });
         self.points.push(before);
+        // The state just after the change too where the force jumps there (a palm grasp pulled
+        // straight out leaves the palm at once): the curve's largest force can be this point.
+        // A jump: 10⁻⁴ of T_a / L, far above what the force's slope gives over the located
+        // bracket (event_tol_m, 1 nm by default).
+        let jump = 1e-4 * self.line.model().hand().force_scale_n();
+        if (after.force_n - before.force_n).abs() > jump {
+            self.points.push(after);
+        }
     }
 
     /// The curve with its end point and its peaks: F_h as the paper computes it (the largest

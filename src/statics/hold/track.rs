@@ -16,11 +16,15 @@ pub(super) struct PullLine<'a> {
     ev: Vec2,
     palm: f64,
     fscale: f64,
+    /// Whether a root where the guess is must be stable across the pull (measured).
+    sideways: bool,
 }
 
 pub(super) enum TrackError {
     NoEquilibrium(NoEquilibrium),
     Fold,
+    /// The root where the guess is, on the symmetry axis at 90°, is unstable across the pull.
+    Sideways,
 }
 
 #[derive(Clone, Copy)]
@@ -35,7 +39,13 @@ pub(super) struct Tracked {
 
 impl<'a> PullLine<'a> {
     /// The line through the grasp along W = `angle_rad`.
-    pub(super) fn new(model: &'a StaticModel, grasp: &Grasp, angle_rad: f64) -> PullLine<'a> {
+    /// With `sideways`, a root on the symmetry axis must be stable across the pull.
+    pub(super) fn new(
+        model: &'a StaticModel,
+        grasp: &Grasp,
+        angle_rad: f64,
+        sideways: bool,
+    ) -> PullLine<'a> {
         // The pull straight out of the palm, W = 90°, along e_y exactly (cos(π/2) is 6e-17 in
         // floats): a grasp on the symmetry axis then stays on it, the across root at v = 0 by
         // symmetry, and each hand solve there is one finger's (`StaticModel::solve`).
@@ -50,6 +60,7 @@ impl<'a> PullLine<'a> {
             ev: Vec2::new(-sin, cos),
             palm: model.palm_height_m(),
             fscale: model.hand().force_scale_n(),
+            sideways,
         }
     }
 
@@ -125,9 +136,12 @@ impl<'a> PullLine<'a> {
             // symmetry. Its stability across the pull is not known from a secant: a pitchfork
             // turns the symmetric equilibrium into a saddle, from which the object slips sideways
             // (Eq. 18 asks for the stable root), so dg/dv is measured.
-            let slope = self.across_slope(u, v0, &s0);
+            let slope = match self.sideways {
+                true => self.across_slope(u, v0, &s0),
+                false => slope_hint,
+            };
             if slope >= 0.0 {
-                return Err(TrackError::Fold);
+                return Err(TrackError::Sideways);
             }
             return Ok(Tracked {
                 v: v0,
