@@ -219,6 +219,7 @@ fn scaling_every_length_changes_only_positions() {
                 max_travel_m: k,
                 event_tol_m: 1e-9 * k,
                 stop_above_n: None,
+                past_sideways_instability: false,
             };
             let c = hold_curve(&m, &g, 60f64.to_radians(), &opts);
             assert!(

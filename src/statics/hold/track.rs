@@ -132,23 +132,7 @@ impl<'a> PullLine<'a> {
         let (g0, s0) = self.g(u, v0, hint)?;
         let tiny = 1e-12 * self.fscale;
         if g0.abs() <= tiny {
-            // A root where the guess is: on the symmetry axis at 90°, every state's, by
-            // symmetry. Its stability across the pull is not known from a secant: a pitchfork
-            // turns the symmetric equilibrium into a saddle, from which the object slips sideways
-            // (Eq. 18 asks for the stable root), so dg/dv is measured.
-            let slope = match self.sideways {
-                true => self.across_slope(u, v0, &s0),
-                false => slope_hint,
-            };
-            if slope >= 0.0 {
-                return Err(TrackError::Sideways);
-            }
-            return Ok(Tracked {
-                v: v0,
-                state: s0,
-                palm_n: 0.0,
-                dg_dv: slope,
-            });
+            return self.root_at_guess(u, v0, s0, slope_hint);
         }
         if let Some(t) = self.secant(u, (v0, g0, &s0), slope_hint, v_guess, window, (vmin, vmax)) {
             return Ok(t);
@@ -193,6 +177,32 @@ impl<'a> PullLine<'a> {
             sa = sb;
             step *= 2.0;
         }
+    }
+
+    /// A root where the guess is: on the symmetry axis at 90°, every state's, by symmetry. Its
+    /// stability across the pull is not known from a secant: a pitchfork turns the symmetric
+    /// equilibrium into a saddle, from which the object slips sideways (Eq. 18 asks for the
+    /// stable root), so dg/dv is measured (unless the line follows the symmetric path).
+    fn root_at_guess(
+        &self,
+        u: f64,
+        v: f64,
+        state: HandState,
+        slope_hint: f64,
+    ) -> Result<Tracked, TrackError> {
+        let slope = match self.sideways {
+            true => self.across_slope(u, v, &state),
+            false => slope_hint,
+        };
+        if self.sideways && slope >= 0.0 {
+            return Err(TrackError::Sideways);
+        }
+        Ok(Tracked {
+            v,
+            state,
+            palm_n: 0.0,
+            dg_dv: slope,
+        })
     }
 
     /// dg/dv at the root (u, v) with state `state` (where g = 0), by differences of 10⁻⁶ L that
