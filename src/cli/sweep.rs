@@ -9,7 +9,7 @@ use std::process::ExitCode;
 
 #[derive(Args)]
 pub struct SweepArgs {
-    /// The sweep file (TOML): a base scenario and the keys to vary (README "Design sweeps").
+    /// The sweep file (TOML): a base scenario and the keys to vary (the guide's chapter on the sweep file).
     sweep: PathBuf,
     /// Folder of the parts [default: sweep-results/<the sweep file's name>].
     #[arg(long)]

@@ -25,7 +25,7 @@ pub struct Tolerances {
 impl Default for Tolerances {
     /// 0.5 % on the peak, 0.5 mm on the peak position and kinks, 2 mm on zero crossings and the
     /// end (3 mm between paired end reasons), 1 % RMS: what the rig meets against the static
-    /// model on both paper hands (README).
+    /// model on both paper hands (the guide's validation chapter).
     fn default() -> Self {
         Tolerances {
             peak_rel: 0.005,

@@ -1,4 +1,4 @@
-//! The EURON holding test of a scenario (issue 11, part 3), the orchestrator beside
+//! The EURON holding test of a scenario, the orchestrator beside
 //! [`crate::pulltest`]: for each direction W the stages are **static reference** (the static
 //! model's F_h in that direction, for d'Alembert's m a_loss = F_h), **recorders**, **rig**
 //! ([`run_accelerate`]: the palm accelerated along −W until the object is lost), **finish** (the

@@ -8,7 +8,7 @@ use crate::rig::{run_pull, NoSink, PullSetup, RigError};
 use crate::statics::{find_grasp, hold_curve, HoldOptions, NoGrasp, StaticModel};
 use rayon::prelude::*;
 
-/// The friction coefficients of the table.
+/// The friction coefficients of `handrig friction`'s table by default.
 pub const DEFAULT_MUS: [f64; 5] = [0.0, 0.1, 0.2, 0.3, 0.5];
 
 /// One pull at one μ.

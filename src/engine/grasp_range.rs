@@ -238,7 +238,7 @@ fn trial_spec(rig: &RigSpec) -> RigSpec {
         settle_speed_m_per_s: rig.settle_speed_m_per_s.max(SETTLE_SPEED_M_PER_S),
         settle_window_s: Some(SETTLE_WINDOW_S),
         fingertip_floor: true,
-        // Measured at the finer step (README, "The rig's own ability to grasp").
+        // Measured at the finer step (the guide's chapter on the engine studies).
         coarse_step_hand: false,
         ..rig.clone()
     }

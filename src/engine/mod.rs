@@ -1,5 +1,5 @@
 //! What only the physics engine can test, where the static model is no reference: each study
-//! has its own independent check (README, "What only the engine can test").
+//! has its own independent check (the guide's chapter on the engine studies).
 //!
 //! | file | what |
 //! |---|---|

@@ -17,7 +17,7 @@ use serde::Deserialize;
 use toml::Spanned;
 
 /// The default jerk (m/s³): slow enough that the hold is quasi-static (m a_loss within 1.6 % of
-/// a ramp three times slower, measured in the README), and a paper hand's loss takes 15-50 s of
+/// a ramp three times slower, measured), and a paper hand's loss takes 15-50 s of
 /// simulated time, under a second of wall time.
 pub const DEFAULT_JERK_M_PER_S3: f64 = 0.1;
 

@@ -13,7 +13,7 @@
 
 /// Largest number of phalanges per finger the model accepts. The finger solver's configurations
 /// hold this many entries per array and are copied in its inner loops, so the bound is kept
-/// small: 8 (it was 16; halving it cut the static model's time by 11-15 %, README "Benchmarks").
+/// small: 8.
 pub const MAX_PHALANGES: usize = 8;
 
 /// Geometry and transmission of a two-finger underactuated hand, in SI units.
@@ -83,7 +83,7 @@ impl Joint {
 
 /// The stiffness with which both halves represent a locked actuator (N/m): 100 N/mm, a short
 /// synthetic tendon. A stable grasp is form-closed when the actuator locks (paper section 7.2),
-/// so a rigid lock has no finite F_h: F_h grows in proportion to the stiffness (README), and
+/// so a rigid lock has no finite F_h: F_h grows in proportion to the stiffness (the guide's real-fingers chapter), and
 /// both halves use this one stiff cable for the lock. The rig takes a 1 ms time step for it
 /// ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to)).
 pub const LOCKED_CABLE_STIFFNESS_N_PER_M: f64 = 1e5;

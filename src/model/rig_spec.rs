@@ -35,7 +35,7 @@ impl ContactModel {
     /// The time step this contact model needs by default (s): with the frictionless disc the
     /// slowly closing contact gains of the three-phalanx hand land within 0.38 mm of the static
     /// model at 3.5 ms (0.49 mm at 4 ms, 0.73 mm at 5 ms); the rolling discs reach 0.31 mm at
-    /// 5 ms (measured, README).
+    /// 5 ms (measured on the shipped hands: the guide's chapter on the virtual rig).
     pub fn default_time_step_s(self) -> f64 {
         match self {
             ContactModel::RollingDiscs => 5e-3,
@@ -79,7 +79,7 @@ impl fmt::Display for RigSetup {
 /// The default stiffness of the one-finger rig's load cell along the pull (N/m): 20 N/mm, a
 /// parallel-plate load cell of two guided spring-steel plates (E = 200 GPa) 30 mm long, 10 mm
 /// wide and 0.5 mm thick has 2 · 12 E I / L³ = 18.5 N/mm and reaches ~0.9 mm/m of strain under
-/// the gauges at 10 N; stable and within the curve gate at the default time step (README).
+/// the gauges at 10 N; stable and within the curve gate at the default time step (the guide's virtual-rig chapter).
 pub const DEFAULT_LOAD_CELL_STIFFNESS_N_PER_M: f64 = 2e4;
 
 /// Settings of the rig (scenario section `[rig]`), SI units.
@@ -118,7 +118,7 @@ pub struct RigSpec {
     pub depth_m: f64,
     /// Body angular damping of the phalanges during the pull (1/s). Not joint damping: it damps a
     /// slow solver oscillation of the sliding fingers with sub-substeps; its bias is measured in
-    /// the README (quasi-static angular speeds are ~0.01 rad/s).
+    /// the guide's virtual-rig chapter (quasi-static angular speeds are ~0.01 rad/s).
     pub phalanx_damping_per_s: f64,
     /// A joint counts as on its stop within this angle of it (rad): rapier's limit yields a
     /// little past a stop under load, and the joint bounces on it between substeps.
@@ -235,12 +235,12 @@ pub const MAX_FRICTION_COEFFICIENT: f64 = 2.0;
 
 /// The stiffest held cable (N/m) that the default time steps keep stable: the rig applies the
 /// cable's torque explicitly, once per step, and a stiffer cable oscillates between the fingers
-/// or blows up (measured, README).
+/// or blows up (measured on the shipped hands).
 pub const STIFFEST_CABLE_AT_DEFAULT_STEP_N_PER_M: f64 = 2e4;
 
 /// The default time step (s) of a two-finger pull of a two-phalanx hand at constant tension on
 /// rolling discs: the coarsest that passes every row of the curve gate for those hands (the
-/// paper's, with return springs, with the flexion stop; measured, README "The virtual rig"), in
+/// paper's, with return springs, with the flexion stop; measured; the guide's virtual-rig chapter), in
 /// 0.46 of the 5 ms × 4 step's time. A three-phalanx hand at 10 ms chatters (its contacts
 /// flicker, the grasp does not settle, whatever the substeps), an elastic cable at 5 N/mm fails
 /// the 30° RMS (its torque is explicit per step), and the frictionless disc settles 0.12 mm deep

@@ -37,7 +37,7 @@ const RECENTRE_M: f64 = 0.5;
 /// (its pull-back force swings by more than m a) and is shaken over the hold curve's peak early,
 /// the more the slower the ramp (m a_loss / F_h 0.96 at 60° and J = 0.03 m/s³). The palm does
 /// not turn, so this damps the discs' spin relative to the hand, which is zero when held: the
-/// static hold is unchanged, and at 10 1/s the slow-ramp loss is d'Alembert's within 1 % (README,
+/// static hold is unchanged, and at 10 1/s the slow-ramp loss is d'Alembert's within 1 % (the guide,
 /// "The EURON holding test"). The pull leaves the discs undamped.
 pub const DISC_SPIN_DAMPING_PER_S: f64 = 10.0;
 

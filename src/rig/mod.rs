@@ -13,7 +13,7 @@
 //! static model). rapier holds user torques over a step's substeps, so the torques are explicit
 //! per step: a stiff cable or spring is stable only while k r² stays small against the
 //! phalanges' inertia over dt²; above 20 N/mm the time step shrinks in proportion to the cable's
-//! stiffness ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to), measured in the README). The object is either coaxial rolling discs on an
+//! stiffness ([`RigSpec::fit_to`](crate::model::RigSpec::fit_to), the guide's virtual-rig chapter). The object is either coaxial rolling discs on an
 //! axle (as built in the paper's rig) or one frictionless disc; a kinematic carriage pulls it along
 //! W at the scenario's speed, leaving it free across W, and the load cell reads the prismatic
 //! joint's constraint force. In the paper's one-finger set-up (`[rig] setup = "one_finger"`)

@@ -233,12 +233,10 @@ pub const FEASIBILITY_TOL: f64 = 1e-10;
 /// Newton steps of a finger solve from a given seed (damped Newton, forward-difference Jacobian).
 const MAX_NEWTON_ITERATIONS: usize = 60;
 
-/// Newton steps of a start of the cold search's seed grid (two or more free joints). Measured
-/// with the 8 × 8 grid over ±162° of before 2026-12-21: each of its roots was reached from about
-/// seven of the 64 starts; three of four starts reach none and used
-/// to spend the whole budget (86 % of a three-phalanx sweep's finger evaluations were the grid,
-/// 87 % of those the starts that reached nothing). Measured over the three-phalanx ratio family
-/// (1456 cold searches): with 10 steps or more no search chose another root or lost one.
+/// Newton steps of a start of the cold search's seed grid (two or more free joints). Most starts
+/// reach no root, and a start that would reach one does so in a few steps: over the three-phalanx
+/// ratio family (1456 cold searches), with 10 steps or more no search chose another root or lost
+/// one.
 const SEED_GRID_ITERATIONS: usize = 12;
 
 /// A start of the seed grid is given up when its residual norm Σ r² has fallen by less than this

@@ -289,7 +289,7 @@ impl McapRecorder {
             .library(format!("handrig {HANDRIG_VERSION}"))
             // LZ4 chunks: the 3D scene's protobuf doubles nearly doubled an uncompressed file;
             // LZ4 makes the whole file smaller than the JSON topics alone were, at no measurable
-            // cost (zstd took a quarter of a fast pull's time). Readers handle it (README).
+            // cost (zstd took a quarter of a fast pull's time). Readers handle it (the guide's recordings chapter).
             .compression(Some(mcap::Compression::Lz4))
             .create(BufWriter::new(file))
             .map_err(mcap_err)?;
