@@ -335,7 +335,7 @@ const COLD_STOPPED_JOINTS: usize = 2;
 /// The cold search's seed grid: over the whole turn whatever the stops, so that a root between
 /// the stops is found from the same starts as on a finger without stops.
 const SEED_GRID: SeedGrid = SeedGrid {
-    starts: 16,
+    starts: 64,
     budget: Budget::GridStart,
     within_stops: false,
     resettle: false,
@@ -1197,7 +1197,9 @@ impl FingerSolver {
     ) {
         let set = mode.set;
         let m = free.len();
-        let per = ((grid.starts as f64).powf(1.0 / m as f64).floor() as usize).clamp(2, 16);
+        // At least three starts per free joint: two over the whole turn lie ±81° from the
+        // middle and miss the roots between (fingers of four and five phalanges).
+        let per = ((grid.starts as f64).powf(1.0 / m as f64).floor() as usize).clamp(3, 16);
         let total = per.pow(m as u32);
         let mut range = [(0.0, 0.0); MAX_PHALANGES];
         for &k in free {
