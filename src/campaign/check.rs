@@ -3,8 +3,7 @@
 //! F_h in three directions, and that the default stops hide no grasp the wide stops find.
 
 use super::hands::RandomHand;
-use super::reference::{ReferenceError, ReferenceModel};
-use crate::model::Hand;
+use super::reference::{ReferenceError, ReferenceGrasp, ReferenceModel};
 use crate::statics::analysis::grasp_and_hold;
 use crate::statics::{find_grasp, StaticModel};
 use rayon::prelude::*;
@@ -133,10 +132,22 @@ pub fn check_hand(h: &RandomHand) -> HandCheck {
             .position(|&g| (g - r_mm).abs() < 1e-9)
             .map(|i| radii.outcomes[i].is_ok())
     };
+    // The reference object's model and grasps serve its probe and its hold curves.
+    let model = match ReferenceModel::new(&hand, h.reference_radius_mm * 1e-3) {
+        Ok(m) => m,
+        Err(e) => {
+            out.skipped = Some(e);
+            return out;
+        }
+    };
+    let grasps = model.grasps();
     let probes = probe_radii(h, &grid_mm, out.range_mm);
     let reference: Result<Vec<bool>, ReferenceError> = probes
         .par_iter()
-        .map(|&r| Ok(ReferenceModel::new(&hand, r * 1e-3)?.graspable()))
+        .map(|&r| match r == h.reference_radius_mm {
+            true => Ok(!grasps.is_empty()),
+            false => Ok(ReferenceModel::new(&hand, r * 1e-3)?.graspable()),
+        })
         .collect();
     let reference = match reference {
         Ok(r) => r,
@@ -156,7 +167,7 @@ pub fn check_hand(h: &RandomHand) -> HandCheck {
             })
         })
         .collect();
-    out.directions = directions(&hand, h.reference_radius_mm * 1e-3, &found.hold);
+    out.directions = directions(&model, grasps.first(), &found.hold);
     out.default_stops_keep_grasp = default_stops_keep_grasp(h, &found.grasp);
     out
 }
@@ -192,23 +203,17 @@ fn probe_radii(h: &RandomHand, grid_mm: &[f64], range: Option<(f64, f64)>) -> Ve
 
 /// F_h in [`CAMPAIGN_DIRECTIONS_DEG`] from both models' grasps of the reference object.
 fn directions(
-    hand: &Hand,
-    radius_m: f64,
+    model: &ReferenceModel,
+    grasp: Option<&ReferenceGrasp>,
     hold: &Option<crate::statics::HoldSummary>,
 ) -> Vec<DirectionCheck> {
-    let Some(hold) = hold else {
-        return Vec::new();
-    };
-    let Ok(model) = ReferenceModel::new(hand, radius_m) else {
-        return Vec::new();
-    };
-    let Some(grasp) = model.grasps().into_iter().next() else {
+    let (Some(hold), Some(grasp)) = (hold, grasp) else {
         return Vec::new();
     };
     hold.curves
         .par_iter()
         .map(|c| {
-            let r = model.hold(&grasp, c.angle_rad);
+            let r = model.hold(grasp, c.angle_rad);
             DirectionCheck {
                 angle_deg: crate::math::tidy(c.angle_rad.to_degrees()),
                 production_n: c.f_h_refined_n,

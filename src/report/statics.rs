@@ -171,7 +171,7 @@ impl StaticAnalysis {
                 .collect();
             let _ = writeln!(s, "graspable r (mm)    {} (holes between)", runs.join(", "));
         }
-        if self.grasp.is_err() && self.radii.any_graspable() {
+        if self.status() == "reference_not_grasped" {
             let _ = writeln!(
                 s,
                 "reference radius    not graspable: Q_grasp from the other radii, no hold curves"

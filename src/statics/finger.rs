@@ -299,25 +299,14 @@ impl GiveUp {
     }
 }
 
-/// `joint`'s range between its stops, `margin` wider on each side, within (−`limit`, `limit`).
-fn widened_range(joint: &Joint, margin: f64, limit: f64) -> (f64, f64) {
-    (
-        (joint.min_rad - margin).max(-limit),
-        (joint.max_rad + margin).min(limit),
-    )
-}
-
 /// How the cold search seeds a contact set with two or more free joints: `starts` starts on a
-/// regular grid over the free angles, each solved within `budget`.
+/// regular grid over the free angles (nearly the whole turn, whatever the stops: a root between
+/// the stops is found from the same starts as on a finger without stops), each solved within
+/// `budget`.
 #[derive(Clone, Copy, Debug)]
 struct SeedGrid {
     starts: usize,
     budget: Budget,
-    /// The grid, and the one-joint scan of a stopped mode, cover each free joint's range between
-    /// its stops ([`FingerSolver::search_range`]) instead of nearly a whole turn: a root beyond a
-    /// stop settles onto it, and the stopped modes are searched as such
-    /// ([`FingerSolver::cold_stops`]).
-    within_stops: bool,
     /// A root whose stops are not its own (a joint past a stop, a stop that would pull) is
     /// settled ([`FingerSolver::settle_stops`]: put on or taken off the stops and solved again);
     /// without, dropped, as the search of the mode it would settle into finds it (unless a
@@ -332,12 +321,10 @@ struct SeedGrid {
 /// ([`FingerSolver::cold_stops`]).
 const COLD_STOPPED_JOINTS: usize = 2;
 
-/// The cold search's seed grid: over the whole turn whatever the stops, so that a root between
-/// the stops is found from the same starts as on a finger without stops.
+/// The cold search's seed grid.
 const SEED_GRID: SeedGrid = SeedGrid {
     starts: 64,
     budget: Budget::GridStart,
-    within_stops: false,
     resettle: false,
     scan_samples: FULL_TURN_SAMPLES,
 };
@@ -357,9 +344,6 @@ const REACH_SLACK: f64 = 1e-6;
 /// How far past a stop a one-joint scan's interval may lie and still be scanned (rad): a root
 /// there is past the stop, and dropped, unless Newton's polish (to 1e-13) moves it across.
 const SCAN_PAST_STOP_RAD: f64 = 1e-6;
-
-/// How far beyond a joint's stops the cold search's scan and grid reach (rad): 2°.
-const SEARCH_BEYOND_STOPS_RAD: f64 = 2.0 * std::f64::consts::PI / 180.0;
 
 /// The finger equilibrium solver for one hand and one object radius.
 #[derive(Clone, Debug)]
@@ -1075,18 +1059,12 @@ impl FingerSolver {
         grid: SeedGrid,
         out: &mut Vec<FingerConfig>,
     ) {
-        // A mode without stops keeps the whole turn's sample grid (its samples where they always
-        // were, their sin and cos from a table), of which only the part meeting the joint's range
-        // is evaluated ([`Self::scan_span`]). A stopped mode is sampled within the stops.
+        // The whole turn's sample grid (144 samples, 2.45° apart, their sin and cos from a table
+        // for the proximal joint), of which only the part meeting the joint's range is evaluated
+        // ([`Self::scan_span`]), whatever the mode's stops.
         let turn = std::f64::consts::PI * 0.98;
-        let full_turn = mode.stops == Stops::NONE;
-        let (lo, hi) = match full_turn {
-            true => (-turn, turn),
-            false => self.search_range(k, grid, turn),
-        };
-        // 144 samples over the whole turn (2.45° apart), as densely over a joint's range.
-        let samples = grid.scan_samples as f64;
-        let steps = ((samples * (hi - lo) / (2.0 * turn)).ceil() as usize).max(8);
+        let (lo, hi) = (-turn, turn);
+        let steps = grid.scan_samples;
         let mut r2 = [0.0; MAX_PHALANGES];
         let mut th2 = [0.0; MAX_PHALANGES];
         // One scratch configuration for every sample (the mode is fixed, so each evaluation
@@ -1101,7 +1079,7 @@ impl FingerSolver {
             (valid.then_some(r2[k]), scratch.reach)
         };
         // The proximal joint's samples over the whole turn: their sin and cos from a table.
-        let table = (k == 0 && full_turn && steps == FULL_TURN_SAMPLES).then(full_turn_trig);
+        let table = (k == 0 && steps == FULL_TURN_SAMPLES).then(full_turn_trig);
         let trig = |i: usize| table.map(|t| t[i]);
         let at = |i: usize| lo + (hi - lo) * i as f64 / steps as f64;
         let (first, last) = self.scan_span(k, grid, at, steps);
@@ -1201,18 +1179,14 @@ impl FingerSolver {
         // middle and miss the roots between (fingers of four and five phalanges).
         let per = ((grid.starts as f64).powf(1.0 / m as f64).floor() as usize).clamp(3, 16);
         let total = per.pow(m as u32);
-        let mut range = [(0.0, 0.0); MAX_PHALANGES];
-        for &k in free {
-            range[k] = self.search_range(k, grid, std::f64::consts::PI * 0.9);
-        }
+        let turn = std::f64::consts::PI * 0.9;
         let mut theta = [0.0; MAX_PHALANGES];
         for idx in 0..total {
             let mut rem = idx;
             for &k in free {
                 let i = rem % per;
                 rem /= per;
-                let (lo, hi) = range[k];
-                theta[k] = lo + (hi - lo) * (i as f64 + 0.5) / per as f64;
+                theta[k] = -turn + 2.0 * turn * (i as f64 + 0.5) / per as f64;
             }
             let Some(cfg) = self.solve_mode_within(c, mode, &theta, grid.budget) else {
                 continue;
@@ -1461,16 +1435,6 @@ impl FingerSolver {
                 out(cfg);
             }
         }
-    }
-
-    /// The angles of joint `k` the cold search covers: (−`turn`, `turn`), or with
-    /// `grid.within_stops` the joint's range between its stops, [`SEARCH_BEYOND_STOPS_RAD`]
-    /// wider on each side, within it.
-    fn search_range(&self, k: usize, grid: SeedGrid, turn: f64) -> (f64, f64) {
-        if !grid.within_stops {
-            return (-turn, turn);
-        }
-        widened_range(&self.joints[k], SEARCH_BEYOND_STOPS_RAD, turn)
     }
 
     /// Whether no pose with the joints between their stops lets every phalanx of `set` touch an
@@ -1861,9 +1825,9 @@ mod cold_search_tests {
         choice.result().ok()
     }
 
-    /// The cold search (a 4 × 4 grid within the stops, its starts given up when they stall or
-    /// turn, the stopped modes searched as such, the scans within the stops, the sets out of reach
-    /// skipped) finds the equilibrium that a dense search finds: 256 starts over nearly the whole
+    /// The cold search (an 8 × 8 grid over nearly the whole turn whatever the stops, its starts
+    /// given up when they stall or leave the turn, the stopped modes searched as such, the scans
+    /// evaluated within the stops, the sets out of reach skipped) finds the equilibrium that a dense search finds: 256 starts over nearly the whole
     /// turn, each given the full 60 Newton steps, one-joint scans of 4 × 144 samples over it, no
     /// set skipped. Three-phalanx fingers of the ratio family (R_2 = 0.25 ... 1, R_3 = 0.08 ...
     /// 0.83), with and without return springs, with a 40° lower stop of the distal joint (a
@@ -1874,7 +1838,6 @@ mod cold_search_tests {
         let reference = SeedGrid {
             starts: 256,
             budget: Budget::Seeded,
-            within_stops: false,
             resettle: true,
             scan_samples: 4 * FULL_TURN_SAMPLES,
         };

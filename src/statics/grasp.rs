@@ -128,13 +128,14 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
     let mut prev2: Option<HandState> = None;
     let mut first_unstable: Option<f64> = None;
     let mut reach = Reach::default();
-    let (mut y, mut last_y, mut first, mut i) = (palm, palm, true, 0usize);
+    let (mut y, mut last_y, mut i) = (palm, None, 0usize);
     loop {
         let cur = model
             .solve(Vec2::new(0.0, y), prev.as_ref(), Policy::MostClosed)
             .ok();
         reach.see(cur.as_ref());
-        let before = prev.filter(|_| !first);
+        // At the palm, the seed is no sample.
+        let before = prev.filter(|_| i > 0);
         let found = axis_sample(model, (before.as_ref(), prev2.as_ref()), (y, cur), last_y);
         match found {
             Some(Ok(g)) => return Ok(g),
@@ -146,7 +147,7 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
         if y >= top {
             break;
         }
-        (last_y, first) = (y, false);
+        last_y = Some(y);
         i += 1;
         y = (palm + step * i as f64).min(top);
         prev2 = before;
@@ -164,7 +165,9 @@ pub fn find_grasp_seeded(model: &StaticModel, seed: Option<&HandState>) -> Grasp
 }
 
 /// What the axis walk finds at the sample `cur` = (Y, state) after `before` (and the one before
-/// it), the previous sample at `last_y`: the palm grasp at the palm (Eqs. 16-17), a free
+/// it; both `None` at the palm), the previous sample at `last_y` (`None` at the palm): the palm
+/// grasp at the palm
+/// (Eqs. 16-17), a free
 /// equilibrium where F_c,y changes sign from pushing up to pulling down (Eq. 13, stable or its
 /// Y), or where it dips towards zero between samples. Where the fingers' equilibria begin or
 /// end between two samples, the edge is a sample too: F_c,y may change sign between it and the
@@ -174,13 +177,13 @@ fn axis_sample(
     model: &StaticModel,
     (before, before2): (Option<&HandState>, Option<&HandState>),
     (y, cur): (f64, Option<HandState>),
-    last_y: f64,
+    last_y: Option<f64>,
 ) -> Option<Result<Grasp, f64>> {
     let top = model.reach_height_m();
-    let first = y == model.palm_height_m();
-    let edge = match (before, cur) {
-        (None, Some(c)) if !first => feasible_edge(model, (y, &c), last_y),
-        (Some(p), None) => feasible_edge(model, (p.position.y, p), y),
+    let first = last_y.is_none();
+    let edge = match (before, cur, last_y) {
+        (None, Some(c), Some(last_y)) => Some(feasible_edge(model, (y, &c), last_y)),
+        (Some(p), None, _) => Some(feasible_edge(model, (p.position.y, p), y)),
         _ => None,
     };
     match (edge, before, cur) {
@@ -207,7 +210,7 @@ fn axis_sample(
 /// The last feasible hand state on the axis between the feasible sample `good` = (Y, state) and
 /// the infeasible height `bad_y`, by bisection to 1e-9 of the finger length: the edge of the
 /// sample's own branch (each probe continues the nearest feasible state).
-fn feasible_edge(model: &StaticModel, good: (f64, &HandState), bad_y: f64) -> Option<HandState> {
+fn feasible_edge(model: &StaticModel, good: (f64, &HandState), bad_y: f64) -> HandState {
     let (mut g, mut gs) = (good.0, *good.1);
     let mut b = bad_y;
     let tol = 1e-9 * model.hand().finger_length_m();
@@ -218,7 +221,7 @@ fn feasible_edge(model: &StaticModel, good: (f64, &HandState), bad_y: f64) -> Op
             Err(_) => b = mid,
         }
     }
-    Some(gs)
+    gs
 }
 
 /// Whether the fingers touch the object anywhere on the axis, and how near they come if not.

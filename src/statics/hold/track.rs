@@ -6,7 +6,7 @@ use crate::math::{brent, Vec2};
 use crate::model::Side;
 use crate::statics::finger::Policy;
 use crate::statics::grasp::Grasp;
-use crate::statics::{HandState, NoEquilibrium, StaticModel};
+use crate::statics::{mirror, HandState, NoEquilibrium, StaticModel};
 
 /// The straight line the object is pulled along.
 pub(super) struct PullLine<'a> {
@@ -211,12 +211,15 @@ impl<'a> PullLine<'a> {
     /// when the state is its own mirror image).
     fn across_slope(&self, u: f64, v: f64, state: &HandState) -> f64 {
         let d = 1e-6 * self.model.hand().finger_length_m();
-        let [plus, minus] =
-            self.model
-                .solve_mirror_pair(self.position(u, v + d), state, Policy::Continue);
-        let (plus, minus) = match minus {
-            Ok(m) if m.position == self.position(u, v - d) => (plus.ok(), Some(m)),
-            _ => (
+        let (at_plus, at_minus) = (self.position(u, v + d), self.position(u, v - d));
+        let (plus, minus) = match mirror(at_plus) == at_minus {
+            true => {
+                let [p, m] = self
+                    .model
+                    .solve_mirror_pair(at_plus, state, Policy::Continue);
+                (p.ok(), m.ok())
+            }
+            false => (
                 self.g(u, v + d, state).ok().map(|(_, s)| s),
                 self.g(u, v - d, state).ok().map(|(_, s)| s),
             ),
