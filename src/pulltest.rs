@@ -448,6 +448,13 @@ impl<'a> PullTest<'a> {
     ) -> Outcome {
         let m = &mut outcome.metadata;
         m.insert("rig_end".into(), rig.end_reason());
+        if rig.step_halvings > 0 {
+            // The settings the pull settled with, not the scenario's.
+            m.insert("time_step_s".into(), format!("{}", rig.time_step_s));
+            m.insert("step_halvings".into(), rig.step_halvings.to_string());
+            let pgs = (self.scenario.rig.pgs() << rig.step_halvings).min(64);
+            m.insert("pgs_iterations".into(), pgs.to_string());
+        }
         m.insert(
             QUASI_STATIC_END_KEY.into(),
             format!("{}", rig.quasi_static_end_m() * 1e3),

@@ -84,9 +84,13 @@ fn frictionless_the_rig_holds_the_static_range_from_r_min_to_r_max() {
 #[test]
 fn with_finger_collisions_small_objects_are_held_off_the_axis() {
     // The fingers meet above a small object and one of them leaves it: the object rolls
-    // against the other finger (README, "The rig's own ability to grasp").
-    let s = Scenario::builtin_default();
-    assert!(s.rig.finger_collisions, "the pulls' default");
+    // against the other finger (the guide's engine studies, "The rig's own ability to grasp").
+    let mut s = Scenario::builtin_default();
+    assert!(
+        !s.rig.finger_collisions,
+        "the default: as the static model, no finger contact"
+    );
+    s.rig.finger_collisions = true;
     let out = rig_grasp_range(&s, Some([20e-3, 30e-3]), Start::StaticPose);
     let off = out
         .trials

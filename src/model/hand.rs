@@ -37,6 +37,12 @@ pub struct Hand {
     /// and most real fingers. False: the paper's model, in which a contact ends at the fingertip
     /// (Eq. 8, 0 < p < l) and a curve ends there.
     pub fingertip_corner: bool,
+    /// Whether a free phalanx is the finite plate it is on the rig and on real fingers: its gap
+    /// is the object's distance to the plate, so the object may lie beyond the line of a free
+    /// phalanx past its distal joint (a joint in hyperextension). False: the paper's model, the
+    /// gap to the phalanx's infinite line (Eq. 10), in which a curve ends where a free phalanx
+    /// lines up with the touching one after it.
+    pub finite_phalanges: bool,
 }
 
 /// One joint's torsion return spring and mechanical stops. Angles are the relative joint angle
@@ -154,6 +160,7 @@ impl Hand {
             joints,
             actuation: Actuation::ConstantTension,
             fingertip_corner: false,
+            finite_phalanges: false,
         }
     }
 
@@ -218,6 +225,7 @@ impl Hand {
                 .collect(),
             actuation,
             fingertip_corner: self.fingertip_corner,
+            finite_phalanges: self.finite_phalanges,
         }
     }
 

@@ -171,9 +171,13 @@ pub struct RigSpec {
     pub max_speed_m_per_s: f64,
     /// Blow-up detection: penetration bound (m).
     pub max_penetration_m: f64,
-    /// Whether the two fingers' phalanges collide with each other, as in a planar hand whose
-    /// fingers share one plane (the default). The static model has no finger-finger contact;
-    /// `handrig grasp-range` measures without it, so that the two compare.
+    /// Whether the two fingers' phalanges collide with each other (`[rig] finger_collisions`),
+    /// as in a hand whose fingers share one plane. Off by default: the fingers pass each other,
+    /// as interdigitated fingers do and as the static model assumes (it has no finger-finger
+    /// contact). Long fingers on a small object wrap past the symmetry line, and their static
+    /// grasp then puts the two fingers through each other: with collisions on, the rig starts
+    /// that grasp with the fingers inside each other and flings the object (11 of 34 random
+    /// hands of the campaign seeded 42 blew up so at start-up).
     pub finger_collisions: bool,
     /// Whether the fingertips stop at y = 0, the palm's mid-plane and the joints' height: the
     /// static model's Eq. 15 (the centre-line fingertip above y = 0). Off by default (the
@@ -222,7 +226,7 @@ impl Default for RigSpec {
             snap_dv_du: 10.0,
             max_speed_m_per_s: 50.0,
             max_penetration_m: 2e-3,
-            finger_collisions: true,
+            finger_collisions: false,
             fingertip_floor: false,
             settle_window_s: None,
         }

@@ -41,6 +41,7 @@ pub(super) struct RawRig {
     palm_friction_coefficient: Option<Spanned<f64>>,
     setup: Option<Spanned<String>>,
     load_cell_stiffness_n_per_mm: Option<Spanned<f64>>,
+    finger_collisions: Option<bool>,
 }
 
 /// A list of number lists with their spans (`joint_limits_deg = [[min, max], ...]`).
@@ -60,6 +61,7 @@ pub(super) struct RawHand {
     actuation: Option<Spanned<String>>,
     cable_stiffness_n_per_mm: Option<Spanned<f64>>,
     fingertip_corner: Option<bool>,
+    finite_phalanges: Option<bool>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -300,6 +302,7 @@ impl Checker<'_> {
         }
         hand.actuation = self.actuation(h);
         hand.fingertip_corner = h.fingertip_corner.unwrap_or(false);
+        hand.finite_phalanges = h.finite_phalanges.unwrap_or(false);
         hand
     }
 
@@ -574,6 +577,7 @@ impl Checker<'_> {
             spec.substeps = Some(n);
         }
         spec.pgs_iterations = self.count(&r.pgs_iterations, "rig.pgs_iterations", 64);
+        spec.finger_collisions = r.finger_collisions.unwrap_or(spec.finger_collisions);
         if let Some(v) = &r.sample_rate_hz {
             spec.sample_rate_hz = self.positive(v, "rig.sample_rate_hz");
         }

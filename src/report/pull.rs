@@ -57,7 +57,8 @@ impl PullReport {
                         "wall_s": r.rig.wall_s,
                         "sim_s": r.rig.sim_s,
                         "steps": r.rig.steps,
-                        "time_step_ms": self.scenario.rig.time_step() * 1e3,
+                        "time_step_ms": r.rig.time_step_s * 1e3,
+                        "step_halvings": r.rig.step_halvings,
                         "substeps": self.scenario.rig.substeps(),
                         "real_time_factor": r.rig.sim_s / r.rig.wall_s.max(1e-12),
                     },
@@ -137,6 +138,15 @@ impl PullReport {
                     (false, true) => "NO",
                 },
                 r.rig.wall_s
+            );
+        }
+        for r in self.runs.iter().filter(|r| r.rig.step_halvings > 0) {
+            let _ = writeln!(
+                s,
+                "W = {:.1}°: step halved {} times, to {} ms: the grasp did not settle at the ones before",
+                r.angle_deg,
+                r.rig.step_halvings,
+                r.rig.time_step_s * 1e3
             );
         }
         s.push_str(&self.failures());

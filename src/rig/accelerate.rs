@@ -22,7 +22,7 @@
 
 use super::build::RigWorld;
 use super::daq::{Daq, DaqMean};
-use super::pull::{max_penetration, Attached, PullLog, PullSetup, Run};
+use super::pull::{max_penetration, Attached, PullLog, PullSetup, Run, Start};
 use super::{RigError, RigSample, SampleSink};
 use crate::math::Vec2;
 use crate::model::{ContactEvent, Contacts, RigSpec};
@@ -138,7 +138,7 @@ pub fn run_accelerate(
     sink: &mut dyn SampleSink,
 ) -> Result<AccelerateRun, RigError> {
     let wall = Instant::now();
-    let mut run = Run::start(&setup.grasp, spec, true)?;
+    let mut run = Run::start(&setup.grasp, spec, Start::AboveThePalm { closed: true })?;
     run.rig.make_palm_kinematic();
     if let Some(m) = setup.object_mass_kg {
         run.rig.set_object_mass_kg(m);

@@ -143,6 +143,10 @@ pub struct RigRun {
     pub sim_s: f64,
     /// Wall-clock seconds of the whole run.
     pub wall_s: f64,
+    /// The time step the run used (s).
+    pub time_step_s: f64,
+    /// How many times the step was halved before the grasp settled ([`MAX_STEP_HALVINGS`]).
+    pub step_halvings: usize,
 }
 
 /// Where samples go while the rig runs (a recording); an error stops the run.
@@ -211,15 +215,39 @@ impl<'a> PullSetup<'a> {
     }
 }
 
-/// Where the object starts: held `start_gap_m` above the palm, or, in the one-finger set-up, at
-/// the static grasp equilibrium plus `start_offset_m` along e_u (the carriage puts it there).
-fn start_position(setup: &PullSetup, spec: &RigSpec) -> Result<Vec2, RigError> {
+/// Where a run starts the object and the fingers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Start {
+    /// At the static model's grasp equilibrium, the fingers in its pose: a pull's retry at a
+    /// halved step ([`MAX_STEP_HALVINGS`]). The grasp stage then only settles the rig's own
+    /// equilibrium next to it instead of throwing the object into the grasp (a long finger closed
+    /// on an object held above the palm wraps over it and strikes it down at metres per second).
+    StaticGrasp,
+    /// Held `start_gap_m` above the palm, the fingers closed on it in their static contact
+    /// configuration there (`closed`) or straight and open: a pull's first try, the acceleration
+    /// test, and the rig's own grasp of an object, which the static model need not have (the
+    /// grasp range).
+    AboveThePalm {
+        /// The fingers closed on the object, not straight.
+        closed: bool,
+    },
+}
+
+/// The relative joint angles of [left, right] finger (rad).
+type FingerPose = [Vec<f64>; 2];
+
+/// Where the object starts (see [`Start`]); in the one-finger set-up always at the static grasp
+/// equilibrium plus `start_offset_m` along e_u (the carriage puts it there).
+/// With the static grasp's finger angles ([left, right]) when the object starts there.
+fn start_position(
+    setup: &PullSetup,
+    spec: &RigSpec,
+    start: Start,
+) -> Result<(Vec2, Option<FingerPose>), RigError> {
     let hand = setup.hand;
-    if !spec.one_finger() {
-        return Ok(Vec2::new(
-            0.0,
-            setup.radius_m + hand.thickness_m + spec.start_gap_m,
-        ));
+    if !spec.one_finger() && start != Start::StaticGrasp {
+        let above = setup.radius_m + hand.thickness_m + spec.start_gap_m;
+        return Ok((Vec2::new(0.0, above), None));
     }
     let grasp = find_grasp(&StaticModel::new(hand, setup.radius_m)).map_err(|reason| {
         RigError::NoStartPosition {
@@ -227,8 +255,14 @@ fn start_position(setup: &PullSetup, spec: &RigSpec) -> Result<Vec2, RigError> {
             reason: reason.to_string(),
         }
     })?;
+    let n = hand.phalanges();
+    let (left, right) = (&grasp.state.left.theta, &grasp.state.right.theta);
+    if !spec.one_finger() {
+        let pose = [left[..n].to_vec(), right[..n].to_vec()];
+        return Ok((grasp.state.position, Some(pose)));
+    }
     let eu = Vec2::new(setup.angle_rad.cos(), setup.angle_rad.sin());
-    Ok(grasp.state.position + eu * setup.start_offset_m)
+    Ok((grasp.state.position + eu * setup.start_offset_m, None))
 }
 
 /// Checks every step for a blow-up.
@@ -290,14 +324,65 @@ pub fn run_pull(
     sink: &mut dyn SampleSink,
 ) -> Result<RigRun, RigError> {
     let wall = Instant::now();
-    let mut run = Run::start(setup, spec, true)?;
-    run.grasp()?;
+    let ladder = step_ladder(spec);
+    let (mut run, halvings) = settled_run(setup, &ladder)?;
     let attached = run.attach();
     let (end, mut log) = run.pull(attached, sink)?;
     Ok(RigRun {
         wall_s: wall.elapsed().as_secs_f64(),
+        step_halvings: halvings,
         ..log.finish(&run, end)
     })
+}
+
+/// How many times a pull halves its time step when its grasp stage blows up or does not
+/// settle, before it reports the failure.
+pub const MAX_STEP_HALVINGS: usize = 3;
+
+/// The settings a pull tries in turn: `spec` (from above the palm), then (from the static grasp,
+/// [`Start::StaticGrasp`]) the time step halved up to
+/// [`MAX_STEP_HALVINGS`] times, each with the substeps of `spec` and twice the inner solver
+/// iterations of the one before (a smaller step alone leaves the closed chain of fingers, object
+/// and palm unconverged: its contact forces flicker and the grasp jitters).
+fn step_ladder(spec: &RigSpec) -> Vec<RigSpec> {
+    (0..=MAX_STEP_HALVINGS)
+        .map(|k| match k {
+            0 => spec.clone(),
+            k => RigSpec {
+                time_step_s: Some(spec.time_step() / (1 << k) as f64),
+                substeps: Some(spec.substeps()),
+                pgs_iterations: Some((spec.pgs() << k).min(64)),
+                ..spec.clone()
+            },
+        })
+        .collect()
+}
+
+/// The first settings of `ladder` whose grasp stage settles, with the run and how many times the
+/// step was halved; when none does, the failure at the scenario's own settings. Only a blow-up or an unsettled grasp is
+/// tried again: nothing has been recorded yet (samples start with the pull stage).
+fn settled_run<'a>(
+    setup: &'a PullSetup<'a>,
+    ladder: &'a [RigSpec],
+) -> Result<(Run<'a>, usize), RigError> {
+    let mut failure = None;
+    for (k, spec) in ladder.iter().enumerate() {
+        // The first try as the rig closes on a placed object; the next ones from the static
+        // grasp, which the grasp stage then only settles.
+        let start = match k {
+            0 => Start::AboveThePalm { closed: true },
+            _ => Start::StaticGrasp,
+        };
+        let mut run = Run::start(setup, spec, start)?;
+        match run.grasp() {
+            Ok(()) => return Ok((run, k)),
+            Err(e @ (RigError::BlowUp { .. } | RigError::NotSettled { .. })) => {
+                failure = failure.or(Some(e));
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Err(failure.expect("the ladder has at least one rung"))
 }
 
 /// The grasp stage alone: the rig built as for a pull and closed on the free object until it
@@ -309,7 +394,13 @@ pub fn settle_grasp(
     spec: &RigSpec,
     closed_start: bool,
 ) -> Result<(RigWorld, f64), RigError> {
-    let mut run = Run::start(setup, spec, closed_start)?;
+    let mut run = Run::start(
+        setup,
+        spec,
+        Start::AboveThePalm {
+            closed: closed_start,
+        },
+    )?;
     run.grasp()?;
     Ok((run.rig, run.t))
 }
@@ -351,8 +442,9 @@ impl<'a> Run<'a> {
     pub(super) fn start(
         setup: &'a PullSetup<'a>,
         spec: &'a RigSpec,
-        closed: bool,
+        start_at: Start,
     ) -> Result<Run<'a>, RigError> {
+        let closed = start_at != Start::AboveThePalm { closed: false };
         let hand = setup.hand;
         let n = hand.phalanges();
         if n > MAX_RIG_PHALANGES {
@@ -362,11 +454,15 @@ impl<'a> Run<'a> {
                 max: MAX_RIG_PHALANGES,
             });
         }
-        let start = start_position(setup, spec)?;
-        let pose = closed
-            .then(|| StaticModel::new(hand, setup.radius_m).solve(start, None, Policy::MostClosed))
-            .and_then(Result::ok)
-            .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()]);
+        let (start, grasp_pose) = start_position(setup, spec, start_at)?;
+        let pose = grasp_pose.or_else(|| {
+            closed
+                .then(|| {
+                    StaticModel::new(hand, setup.radius_m).solve(start, None, Policy::MostClosed)
+                })
+                .and_then(Result::ok)
+                .map(|st| [st.left.theta[..n].to_vec(), st.right.theta[..n].to_vec()])
+        });
         let mut rig = RigWorld::new(hand, setup.radius_m, spec, start, pose.as_ref());
         if spec.one_finger() {
             rig.attach_load_cell(setup.angle_rad, spec.load_cell_stiffness_n_per_m);
@@ -776,6 +872,8 @@ impl PullLog {
             steps: run.steps,
             sim_s: self.a.grasp_time_s + self.pull_steps as f64 * run.dt,
             wall_s: 0.0,
+            time_step_s: run.dt,
+            step_halvings: 0,
         }
     }
 }

@@ -356,6 +356,9 @@ pub struct FingerSolver {
     /// The distal phalanx's square tip corner can hold the object (scenario key
     /// `fingertip_corner`); otherwise a contact ends at the fingertip (Eq. 8).
     corner: bool,
+    /// A free phalanx is a finite plate (scenario key `finite_phalanges`): its gap is the
+    /// object's distance to the plate; otherwise to its infinite line (Eq. 10).
+    finite: bool,
     lengths: [f64; MAX_PHALANGES],
     ratios: [f64; MAX_PHALANGES],
     radii: [f64; MAX_PHALANGES],
@@ -497,6 +500,7 @@ impl FingerSolver {
             h: hand.thickness_m + radius_m,
             thickness: hand.thickness_m,
             corner: hand.fingertip_corner,
+            finite: hand.finite_phalanges,
             lengths,
             ratios,
             radii,
@@ -720,9 +724,17 @@ impl FingerSolver {
                     Some(t) if k == 0 => t,
                     _ => phi.sin_cos(),
                 };
-                cfg.p[k] = co * d.x + s * d.y;
+                let p = co * d.x + s * d.y;
+                cfg.p[k] = p;
                 // ε_j by rearranging Eq. 3: distance from the infinite line, minus (r + t).
                 cfg.gap[k] = -s * d.x + co * d.y - h;
+                if self.finite && p > self.lengths[k] {
+                    // Beyond the plate's distal end: the distance to its contact-face corner
+                    // K = J + l e + t n, minus r (equal to ε at p = l).
+                    let (l, t) = (self.lengths[k], self.thickness);
+                    let corner = Vec2::new(co * l - s * t, s * l + co * t);
+                    cfg.gap[k] = cfg.gap[k].max((d - corner).norm() - (h - t));
+                }
                 Vec2::new(co, s)
             };
             dirs[k] = e;
