@@ -21,7 +21,12 @@ fn scenario(finite: bool) -> Scenario {
 fn curve_at_90(s: &Scenario) -> HoldCurve {
     let model = StaticModel::new(&s.hand, s.object_radius_m);
     let grasp = find_grasp(&model).unwrap();
-    hold_curve(&model, &grasp, 90f64.to_radians(), &HoldOptions::for_scenario(s))
+    hold_curve(
+        &model,
+        &grasp,
+        90f64.to_radians(),
+        &HoldOptions::for_scenario(s),
+    )
 }
 
 /// The least distance (m) from the object centre to a free phalanx's plate face (the segment
@@ -56,15 +61,28 @@ fn the_plate_finger_goes_on_into_hyperextension_where_the_paper_s_ends() {
     // The paper's curve ends as its free proximal phalanx lines up with the touching second.
     assert_eq!(a.end, CurveEnd::NoFingerEquilibrium);
     let last = a.points.last().unwrap();
-    assert!(last.state.right.theta[1].abs() < 1e-3, "{}", last.state.right.theta[1]);
+    assert!(
+        last.state.right.theta[1].abs() < 1e-3,
+        "{}",
+        last.state.right.theta[1]
+    );
     // The plate finger passes θ_2 = 0 and reaches into the stop's hyperextension.
     let least_theta2 = b
         .points
         .iter()
         .map(|p| p.state.right.theta[1])
         .fold(f64::INFINITY, f64::min);
-    assert!(least_theta2 < -1f64.to_radians(), "{}", least_theta2.to_degrees());
-    assert!(b.u_end_m > a.u_end_m + 5e-3, "{} vs {}", b.u_end_m, a.u_end_m);
+    assert!(
+        least_theta2 < -1f64.to_radians(),
+        "{}",
+        least_theta2.to_degrees()
+    );
+    assert!(
+        b.u_end_m > a.u_end_m + 5e-3,
+        "{} vs {}",
+        b.u_end_m,
+        a.u_end_m
+    );
     // Up to the paper's end the two curves are the same curve.
     for p in a.points.iter().filter(|p| p.u_m < a.u_end_m - 1e-4) {
         let f = b.force_at(p.u_m).unwrap();
