@@ -29,11 +29,10 @@ fn grasp_failures(report: &RigCampaignReport) -> Vec<String> {
     report
         .pulls()
         .filter_map(|(h, d)| match &d.outcome {
-            RigOutcome::Failed { kind, message }
-                if matches!(kind, RigFailure::GraspBlowUp | RigFailure::NotSettled) =>
-            {
-                Some(format!("{} W = {}°: {message}", h.name, d.angle_deg))
-            }
+            RigOutcome::Failed {
+                kind: RigFailure::GraspBlowUp | RigFailure::NotSettled,
+                message,
+            } => Some(format!("{} W = {}°: {message}", h.name, d.angle_deg)),
             _ => None,
         })
         .collect()
