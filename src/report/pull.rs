@@ -25,6 +25,7 @@ impl PullReport {
                         "u_release_mm": r.rig.u_release_m.map(mm),
                         "u_snap_mm": r.rig.u_snap_m.map(mm),
                         "end": r.rig.end_reason(),
+                        "pull_end": r.rig.end,
                         "contact_model": self.scenario.rig.contact_model,
                         "friction_coefficient": self.scenario.rig.object_friction().0,
                         "palm_friction_coefficient": self.scenario.rig.object_friction().1,

@@ -98,6 +98,9 @@ pub enum RigEnd {
     Released,
     /// The maximum travel was reached with contact remaining.
     MaxTravel,
+    /// The simulation blew up after the object had snapped out of its quasi-static equilibrium
+    /// ([`RigRun::u_snap_m`]): the curve up to the blow-up is kept, F_h is taken before the snap.
+    BlowUpAfterSnap,
 }
 
 impl std::fmt::Display for RigEnd {
@@ -652,15 +655,19 @@ impl<'a> Run<'a> {
                 if self.rig.max_speed() > self.spec.max_speed_m_per_s
                     || self.rig.non_finite().is_some()
                 {
-                    self.watch.check(&self.rig, t_run, u_cmd, 0.0)?;
+                    if let Err(e) = self.watch.check(&self.rig, t_run, u_cmd, 0.0) {
+                        return log.blown_up(e, self.spec).map(|end| (end, log));
+                    }
                 }
                 continue;
             }
             next_sample += sample_period;
             self.interrupted(t_run, u_cmd)?;
             let (contacts, palm) = self.rig.contacts();
-            self.watch
-                .check(&self.rig, t_run, u_cmd, max_penetration(&contacts))?;
+            let penetration = max_penetration(&contacts);
+            if let Err(e) = self.watch.check(&self.rig, t_run, u_cmd, penetration) {
+                return log.blown_up(e, self.spec).map(|end| (end, log));
+            }
             let Some(mut mean) = daq.take() else { continue };
             if let Some((sd_n, draws)) = &mut self.noise {
                 mean.force_u_n += *sd_n * draws.normal();
@@ -674,6 +681,18 @@ impl<'a> Run<'a> {
             }
         }
     }
+}
+
+/// The travel of the first sample pair whose |dv/du| exceeds `snap_dv_du` (m): where the object
+/// snaps sideways out of its quasi-static equilibrium.
+fn snap_at(samples: &[RigSample], snap_dv_du: f64) -> Option<f64> {
+    samples
+        .windows(2)
+        .find(|w| {
+            let du = w[1].u_m - w[0].u_m;
+            du > 0.0 && ((w[1].v_m - w[0].v_m) / du).abs() > snap_dv_du
+        })
+        .map(|w| w[0].u_m)
 }
 
 /// How long the one-finger rig's linear motor takes to reach its speed (s), at constant
@@ -834,20 +853,28 @@ impl PullLog {
         (u_cmd >= max_travel_m).then_some(RigEnd::MaxTravel)
     }
 
+    /// A blow-up while pulled: the pull ends at the release when every contact was already
+    /// lost (the freed fingers misbehave, the measurement is over), or as
+    /// [`RigEnd::BlowUpAfterSnap`] when the object has already snapped; otherwise the error.
+    fn blown_up(&mut self, e: RigError, spec: &RigSpec) -> Result<RigEnd, RigError> {
+        let end = if self.released_at.is_some() {
+            RigEnd::Released
+        } else if snap_at(&self.samples, spec.snap_dv_du).is_some() {
+            RigEnd::BlowUpAfterSnap
+        } else {
+            return Err(e);
+        };
+        self.task.finish();
+        Ok(end)
+    }
+
     /// Snap and peak: where the quasi-static part of the pull ends (the first sample pair whose
     /// |dv/du| exceeds `snap_dv_du`, before the release) and the largest force before it.
     fn finish(&mut self, run: &Run, end: RigEnd) -> RigRun {
         let released_at = self.released_at;
         let snap_dv_du = run.spec.snap_dv_du;
-        let u_snap_m = self
-            .samples
-            .windows(2)
-            .find(|w| {
-                let du = w[1].u_m - w[0].u_m;
-                du > 0.0 && ((w[1].v_m - w[0].v_m) / du).abs() > snap_dv_du
-            })
-            .map(|w| w[0].u_m)
-            .filter(|&u| released_at.is_none_or(|r| u < r));
+        let u_snap_m =
+            snap_at(&self.samples, snap_dv_du).filter(|&u| released_at.is_none_or(|r| u < r));
         let quasi_static_end = u_snap_m.or(released_at).unwrap_or(f64::INFINITY);
         let (u_peak, f_h) = peak(
             self.samples
