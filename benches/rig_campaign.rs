@@ -4,6 +4,7 @@
 //! model, failures by kind and the worst cases, each with its hand's name
 //! (`handrig::campaign::random_hand(seed, index).scenario_toml(false)` is its scenario; with
 //! `HANDRIG_CAMPAIGN_SCENARIOS=<dir>` each pulled hand's scenario file is written there).
+//! `HANDRIG_CAMPAIGN_CSV=<file>` writes every pull as a row of a CSV file.
 //! The rig is compared with the static model of its own finger (square tip corner, finite
 //! phalanges); `HANDRIG_CAMPAIGN_FINGER=paper` compares it with the paper's finger.
 
@@ -27,6 +28,9 @@ fn main() {
     };
     let report = run_rig_campaign(seed, count, finger);
     print!("{}", report.summary());
+    if let Ok(file) = std::env::var("HANDRIG_CAMPAIGN_CSV") {
+        std::fs::write(&file, report.csv()).expect("the CSV file");
+    }
     if let Ok(dir) = std::env::var("HANDRIG_CAMPAIGN_SCENARIOS") {
         std::fs::create_dir_all(&dir).expect("the scenario folder");
         for h in report.hands.iter().filter(|h| h.skipped.is_none()) {

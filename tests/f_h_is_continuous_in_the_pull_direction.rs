@@ -1,8 +1,9 @@
 //! One answer per direction: F_h(W) of the three-phalanx paper hand is continuous near the palm,
 //! where several contact events (the palm gained, a proximal stop, a proximal contact lost)
 //! coincide, and the weakest direction reported is the least F_h the search computed and no
-//! more than any direction of a fine scan. Both do not hold yet (`cargo test --release --test
-//! f_h_is_continuous_in_the_pull_direction -- --ignored` shows by how much).
+//! more than any direction of a fine scan. The object sliding along the palm reaches the
+//! proximal phalanx lying flat on its 0° stop, the palm's own line: the force that phalanx
+//! carries there is the finger's to decide, not the order in which the events are met.
 
 use handrig::statics::analysis::WEAKEST_ANGLE_TOL_RAD;
 use handrig::statics::grasp::find_grasp;
@@ -26,7 +27,6 @@ fn scan() -> (Scenario, Vec<(f64, f64)>) {
 }
 
 #[test]
-#[ignore = "not yet: where the palm is gained as the R1 stop is reached (W = 0.06°, 0.14°) the walk skips the palm phase, F_h 0.15 % low"]
 fn f_h_changes_by_less_than_a_thousandth_between_directions_a_hundredth_of_a_degree_apart() {
     let (_, scan) = scan();
     let jumps: Vec<String> = scan
@@ -38,7 +38,6 @@ fn f_h_changes_by_less_than_a_thousandth_between_directions_a_hundredth_of_a_deg
 }
 
 #[test]
-#[ignore = "not yet: F_h(W) is rough below 1° (the test above), and the 1° grid's refinement misses its dips: 1.14191 N at 0.724° reported, 1.14186 N in the 0.01° scan"]
 fn the_weakest_direction_is_the_least_f_h_computed_and_no_scanned_direction_is_weaker() {
     let (s, scan) = scan();
     // The weakest direction reported is the least F_h of the search, and no direction of the

@@ -69,6 +69,11 @@ pub enum RigOutcome {
         ends: (String, String),
         /// How many times the rig halved its step before the grasp settled.
         step_halvings: usize,
+        /// Where each F_h is: (rig, static) (m).
+        u_peak_m: (f64, f64),
+        /// The static curve's contacts at its F_h, and whether that point is a contact change
+        /// (`event`) or a smooth maximum (`sample`), e.g. `L12/R12/P sample`.
+        static_peak: String,
     },
     /// The pull did not complete.
     Failed {
@@ -136,6 +141,15 @@ fn failure(e: &PullError) -> RigFailure {
     }
 }
 
+/// The static curve's contacts at its refined F_h and the kind of the point nearest it.
+fn static_peak(c: &crate::statics::hold::HoldCurve) -> String {
+    let nearest = c.points.iter().min_by(|a, b| {
+        let d = |p: &crate::statics::hold::HoldPoint| (p.u_m - c.u_peak_refined_m).abs();
+        d(a).total_cmp(&d(b))
+    });
+    nearest.map_or(String::new(), |p| format!("{} {}", p.contacts(), p.kind))
+}
+
 /// Pull one random hand (its default stops, the scenario's default rig) in every campaign
 /// direction, compared with the static model of `finger`; nothing is recorded.
 pub fn pull_hand(h: &RandomHand, finger: StaticFinger) -> RigHandCheck {
@@ -186,6 +200,8 @@ pub fn pull_hand(h: &RandomHand, finger: StaticFinger) -> RigHandCheck {
                 rms_rel: r.comparison.rms_rel,
                 ends: (r.static_curve.end.to_string(), r.rig.end_reason()),
                 step_halvings: r.rig.step_halvings,
+                u_peak_m: (r.rig.u_peak_m, r.static_curve.u_peak_refined_m),
+                static_peak: static_peak(&r.static_curve),
             },
             Err(e) => RigOutcome::Failed {
                 kind: failure(&e),
@@ -300,6 +316,59 @@ impl RigCampaignReport {
             }
         }
         out
+    }
+
+    /// Every pull as a CSV row: hand, N, W, outcome, both F_h and where, the error, RMS, both
+    /// ends, the static peak's contacts and the failed checks; a header first.
+    pub fn csv(&self) -> String {
+        let mut s = String::from(
+            "hand,phalanges,angle_deg,outcome,f_h_rig_n,f_h_static_n,f_h_error_pct,u_peak_rig_mm,u_peak_static_mm,rms_pct,end_static,end_rig,static_peak,step_halvings,failed\n",
+        );
+        for (h, d) in self.pulls() {
+            let _ = match &d.outcome {
+                RigOutcome::Completed {
+                    agrees,
+                    failed,
+                    f_h_n,
+                    rms_rel,
+                    ends,
+                    step_halvings,
+                    u_peak_m,
+                    static_peak,
+                } => writeln!(
+                    s,
+                    "{},{},{},{},{:.6},{:.6},{:.4},{:.3},{:.3},{:.4},{},{},{},{},\"{}\"",
+                    h.name,
+                    h.phalanges,
+                    d.angle_deg,
+                    if *agrees { "agrees" } else { "differs" },
+                    f_h_n.0,
+                    f_h_n.1,
+                    100.0 * (f_h_n.0 - f_h_n.1) / f_h_n.1,
+                    1e3 * u_peak_m.0,
+                    1e3 * u_peak_m.1,
+                    100.0 * rms_rel,
+                    ends.0,
+                    ends.1,
+                    static_peak,
+                    step_halvings,
+                    failed
+                        .iter()
+                        .map(|f| format!("{:?}", f.0))
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                ),
+                RigOutcome::Failed { kind, message } => writeln!(
+                    s,
+                    "{},{},{},{kind:?},,,,,,,,,,,\"{}\"",
+                    h.name,
+                    h.phalanges,
+                    d.angle_deg,
+                    message.replace('"', "'")
+                ),
+            };
+        }
+        s
     }
 
     /// The figures, the failed checks by name, the failures and the worst F_h, for people.

@@ -813,6 +813,18 @@ impl FingerSolver {
         }
     }
 
+    /// Whether touching phalanx `k` on its stop has every joint before it on a stop too. Its
+    /// force then enters no equation of the finger but the stops' reactions, which take any
+    /// value: the finger cannot tell it, and its tangency is a condition on the object alone (the
+    /// proximal phalanx flat on its 0° stop lies on the palm's line, and an object on the palm
+    /// touches both). Of the forces it may carry, it carries what its joint's balance gives
+    /// without the stop (λ_k = 0), or none when that is negative: the continuation of the
+    /// phalanx that reached its stop touching, so that F(u) does not depend on which of the
+    /// coinciding events (the palm gained, the stop reached, the contact lost) came first.
+    fn chain_fixed(&self, mode: Mode, k: usize) -> bool {
+        (0..k).all(|j| stop_angle(&mode.stops, j, &self.joints[j]).is_some())
+    }
+
     /// [`Self::eval`] writing into `out` (all of its first N entries, the angles as `pose`
     /// asks); false when impossible.
     fn eval_into(
@@ -870,7 +882,10 @@ impl FingerSolver {
                     cfg.gap[k] = 0.0;
                 }
                 (true, true) => {
-                    cfg.force[k] = x[k] * self.force_scale;
+                    cfg.force[k] = match self.chain_fixed(mode, k) {
+                        true => ((torque - moment) / own_arm).max(0.0),
+                        false => x[k] * self.force_scale,
+                    };
                     cfg.stop_torque[k] = moment + cfg.force[k] * own_arm - torque;
                     // The tangency this phalanx's force must keep.
                     res[k] = cfg.gap[k] / self.total_length;
