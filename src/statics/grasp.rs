@@ -416,9 +416,48 @@ pub fn radius_search_from(
     );
     down.reverse();
     let mut outcomes = down;
-    outcomes.push(start.as_ref().map(|_| ()).map_err(|e| *e));
+    outcomes.push(start.as_ref().map(|g| g.state).map_err(|e| *e));
     outcomes.extend(up);
+    widen_from_edges(hand, &radii, &mut outcomes);
+    let outcomes = outcomes.into_iter().map(|o| o.map(|_| ())).collect();
     summarise(hand, start_m, step_m, radii, outcomes)
+}
+
+/// A chain that comes from radii without a grasp reaches the first graspable one with no
+/// seed, and the cold search may miss a grasp that the neighbour's grasp leads straight to
+/// (the equilibrium varies smoothly with the radius). Every radius without a grasp next to
+/// one with a grasp is searched again, seeded by that neighbour's grasp, until no edge
+/// moves: the intervals' ends do not depend on the side a chain came from.
+fn widen_from_edges(hand: &Hand, radii: &[f64], outcomes: &mut [Result<HandState, NoGrasp>]) {
+    let mut tried = vec![false; radii.len()];
+    loop {
+        let mut moved = false;
+        for i in 0..radii.len() {
+            if outcomes[i].is_ok() || tried[i] {
+                continue;
+            }
+            let seeds: Vec<HandState> = [i.checked_sub(1), Some(i + 1)]
+                .into_iter()
+                .flatten()
+                .filter_map(|j| outcomes.get(j).and_then(|o| o.as_ref().ok()).copied())
+                .collect();
+            if seeds.is_empty() {
+                continue;
+            }
+            tried[i] = true;
+            let model = StaticModel::new(hand, radii[i]);
+            if let Some(g) = seeds
+                .iter()
+                .find_map(|seed| find_grasp_seeded(&model, Some(seed)).ok())
+            {
+                outcomes[i] = Ok(g.state);
+                moved = true;
+            }
+        }
+        if !moved {
+            return;
+        }
+    }
 }
 
 /// The intervals, r_min, r_max, Q_grasp (Eq. 1) and the failures next to the range of a grid's
@@ -484,18 +523,18 @@ fn summarise(
 }
 
 /// One chain of the radius grid search: each radius of `radii` in turn, seeded by the last grasp
-/// found along the chain (`seed` before the first); whether each has a stable grasp, or why not.
+/// found along the chain (`seed` before the first); each grasp's state, or why there is none.
 fn scan_radii<'a>(
     hand: &Hand,
     radii: impl Iterator<Item = &'a f64>,
     mut seed: Option<HandState>,
-) -> Vec<Result<(), NoGrasp>> {
+) -> Vec<Result<HandState, NoGrasp>> {
     radii
         .map(
             |&r| match find_grasp_seeded(&StaticModel::new(hand, r), seed.as_ref()) {
                 Ok(g) => {
                     seed = Some(g.state);
-                    Ok(())
+                    Ok(g.state)
                 }
                 Err(e) => Err(e),
             },
