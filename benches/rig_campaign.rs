@@ -34,13 +34,7 @@ fn main() {
     if let Ok(dir) = std::env::var("HANDRIG_CAMPAIGN_SCENARIOS") {
         std::fs::create_dir_all(&dir).expect("the scenario folder");
         for h in report.hands.iter().filter(|h| h.skipped.is_none()) {
-            let index: u64 = h
-                .name
-                .rsplit('-')
-                .next()
-                .and_then(|i| i.parse().ok())
-                .unwrap();
-            let toml = handrig::campaign::random_hand(seed, index).scenario_toml(false);
+            let toml = handrig::campaign::random_hand(seed, h.index).scenario_toml(false);
             std::fs::write(format!("{dir}/{}.toml", h.name), toml).expect("a scenario file");
         }
     }

@@ -452,8 +452,7 @@ impl<'a> PullTest<'a> {
             // The settings the pull settled with, not the scenario's.
             m.insert("time_step_s".into(), format!("{}", rig.time_step_s));
             m.insert("step_halvings".into(), rig.step_halvings.to_string());
-            let pgs = (self.scenario.rig.pgs() << rig.step_halvings).min(64);
-            m.insert("pgs_iterations".into(), pgs.to_string());
+            m.insert("pgs_iterations".into(), rig.pgs_iterations.to_string());
         }
         m.insert(
             QUASI_STATIC_END_KEY.into(),

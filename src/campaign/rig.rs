@@ -115,6 +115,8 @@ impl RigDirection {
 pub struct RigHandCheck {
     /// `random-<seed>-<index>`.
     pub name: String,
+    /// Its index in the campaign ([`crate::campaign::random_hand`]).
+    pub index: u64,
     /// N.
     pub phalanges: usize,
     /// Why the hand was not pulled (no static grasp of the reference object, an invalid
@@ -155,6 +157,7 @@ fn static_peak(c: &crate::statics::hold::HoldCurve) -> String {
 pub fn pull_hand(h: &RandomHand, finger: StaticFinger) -> RigHandCheck {
     let mut out = RigHandCheck {
         name: h.name(),
+        index: h.index,
         phalanges: h.phalanges(),
         skipped: None,
         directions: Vec::new(),

@@ -148,6 +148,8 @@ pub struct RigRun {
     pub wall_s: f64,
     /// The time step the run used (s).
     pub time_step_s: f64,
+    /// The inner PGS iterations per substep the run used.
+    pub pgs_iterations: usize,
     /// How many times the step was halved before the grasp settled ([`MAX_STEP_HALVINGS`]).
     pub step_halvings: usize,
 }
@@ -900,6 +902,7 @@ impl PullLog {
             sim_s: self.a.grasp_time_s + self.pull_steps as f64 * run.dt,
             wall_s: 0.0,
             time_step_s: run.dt,
+            pgs_iterations: run.spec.pgs(),
             step_halvings: 0,
         }
     }
