@@ -102,6 +102,9 @@ pub struct RigSpec {
     /// acceleration test and the grasp range clear it: their runs were measured at the finer
     /// step (at the coarse one the accelerated grasp blows up, the grasp range changes).
     pub coarse_step_hand: bool,
+    /// Set by [`RigSpec::fit_to`]: the hand's phalanges per finger (2 until then), which scale
+    /// the default PGS iterations ([`RigSpec::pgs`]).
+    pub fitted_phalanges: usize,
     /// Inner PGS iterations per substep (`num_internal_pgs_iterations`); `None` takes the contact
     /// model's default (8 for rolling discs, 4 frictionless: with fewer, the discs' friction and
     /// the closed chain of fingers, object and carriage are not converged and the rig oscillates).
@@ -200,6 +203,7 @@ impl Default for RigSpec {
             time_step_s: None,
             substeps: None,
             coarse_step_hand: false,
+            fitted_phalanges: 2,
             pgs_iterations: None,
             sample_rate_hz: 100.0,
             contact_frequency_hz: 1e4,
@@ -266,6 +270,7 @@ impl RigSpec {
     pub fn fit_to(&mut self, hand: &Hand) {
         self.coarse_step_hand =
             hand.phalanges() == 2 && hand.actuation == Actuation::ConstantTension;
+        self.fitted_phalanges = hand.phalanges();
         let Some(k) = hand.actuation.held_stiffness_n_per_m() else {
             return;
         };
@@ -330,9 +335,18 @@ impl RigSpec {
         self.setup == RigSetup::OneFinger
     }
 
-    /// The inner PGS iterations in use.
+    /// The inner PGS iterations in use: the scenario's, or the contact model's default for a
+    /// two-phalanx finger times the joints beyond the proximal one (N − 1). Projected
+    /// Gauss-Seidel passes a contact impulse one body along the chain per iteration, so a longer
+    /// chain of touching phalanges needs proportionally more: at the two-phalanx count, the
+    /// contact forces of three to five touching phalanges swap back and forth between
+    /// neighbours and bias the load cell by several per cent (the random hands of the rig
+    /// campaign; the guide's virtual-rig chapter).
     pub fn pgs(&self) -> usize {
-        self.pgs_iterations
-            .unwrap_or(self.contact_model.default_pgs_iterations())
+        self.pgs_iterations.unwrap_or_else(|| {
+            (self.contact_model.default_pgs_iterations()
+                * self.fitted_phalanges.max(2).saturating_sub(1))
+            .min(64)
+        })
     }
 }

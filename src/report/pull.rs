@@ -24,6 +24,7 @@ impl PullReport {
                         "u_peak_mm": mm(r.rig.u_peak_m),
                         "u_release_mm": r.rig.u_release_m.map(mm),
                         "u_snap_mm": r.rig.u_snap_m.map(mm),
+                        "snapped": r.rig.snapped.map(|s| s.to_string()),
                         "end": r.rig.end_reason(),
                         "pull_end": r.rig.end,
                         "contact_model": self.scenario.rig.contact_model,
@@ -141,15 +142,7 @@ impl PullReport {
                 r.rig.wall_s
             );
         }
-        for r in self.runs.iter().filter(|r| r.rig.step_halvings > 0) {
-            let _ = writeln!(
-                s,
-                "W = {:.1}°: step halved {} times, to {} ms: the grasp did not settle at the ones before",
-                r.angle_deg,
-                r.rig.step_halvings,
-                r.rig.time_step_s * 1e3
-            );
-        }
+        s.push_str(&self.run_notes());
         s.push_str(&self.failures());
         for r in &self.runs {
             if let Some(p) = &r.recording {
@@ -161,6 +154,32 @@ impl PullReport {
                     "recording: {} (open with `rerun {}`)",
                     p.display(),
                     p.display()
+                );
+            }
+        }
+        s
+    }
+
+    /// One line per direction whose step was halved, and per direction that snapped (what
+    /// snapped, and where the rig's curve ends).
+    fn run_notes(&self) -> String {
+        let mut s = String::new();
+        for r in self.runs.iter().filter(|r| r.rig.step_halvings > 0) {
+            let _ = writeln!(
+                s,
+                "W = {:.1}°: step halved {} times, to {} ms: the grasp did not settle at the ones before",
+                r.angle_deg,
+                r.rig.step_halvings,
+                r.rig.time_step_s * 1e3
+            );
+        }
+        for r in &self.runs {
+            if let (Some(u), Some(what)) = (r.rig.u_snap_m, r.rig.snapped) {
+                let _ = writeln!(
+                    s,
+                    "W = {:.1}°: snap of {what} at u = {:.2} mm: the rig's curve ends there",
+                    r.angle_deg,
+                    u * 1e3
                 );
             }
         }

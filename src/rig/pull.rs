@@ -132,9 +132,12 @@ pub struct RigRun {
     pub end: RigEnd,
     /// Travel at which every contact was lost (m).
     pub u_release_m: Option<f64>,
-    /// Travel at which the object snapped sideways out of its quasi-static equilibrium
-    /// (|dv/du| above [`RigSpec::snap_dv_du`]), if it did before the release (m).
+    /// Travel at which the object or a phalanx snapped out of its quasi-static path (moved
+    /// more than [`RigSpec::snap_dv_du`] times as fast as the carriage), if it did before the
+    /// release (m).
     pub u_snap_m: Option<f64>,
+    /// What snapped first, with [`RigRun::u_snap_m`].
+    pub snapped: Option<Snapped>,
     /// Largest load-cell force over the quasi-static part of the pull (up to the snap or the
     /// release) and where (N, m).
     pub f_h_n: f64,
@@ -658,7 +661,9 @@ impl<'a> Run<'a> {
                     || self.rig.non_finite().is_some()
                 {
                     if let Err(e) = self.watch.check(&self.rig, t_run, u_cmd, 0.0) {
-                        return log.blown_up(e, self.spec).map(|end| (end, log));
+                        return log
+                            .blown_up(e, self.spec, &self.setup.hand.phalanx_lengths_m)
+                            .map(|end| (end, log));
                     }
                 }
                 continue;
@@ -668,7 +673,9 @@ impl<'a> Run<'a> {
             let (contacts, palm) = self.rig.contacts();
             let penetration = max_penetration(&contacts);
             if let Err(e) = self.watch.check(&self.rig, t_run, u_cmd, penetration) {
-                return log.blown_up(e, self.spec).map(|end| (end, log));
+                return log
+                    .blown_up(e, self.spec, &self.setup.hand.phalanx_lengths_m)
+                    .map(|end| (end, log));
             }
             let Some(mut mean) = daq.take() else { continue };
             if let Some((sd_n, draws)) = &mut self.noise {
@@ -685,16 +692,64 @@ impl<'a> Run<'a> {
     }
 }
 
-/// The travel of the first sample pair whose |dv/du| exceeds `snap_dv_du` (m): where the object
-/// snaps sideways out of its quasi-static equilibrium.
-fn snap_at(samples: &[RigSample], snap_dv_du: f64) -> Option<f64> {
-    samples
-        .windows(2)
-        .find(|w| {
-            let du = w[1].u_m - w[0].u_m;
-            du > 0.0 && ((w[1].v_m - w[0].v_m) / du).abs() > snap_dv_du
-        })
-        .map(|w| w[0].u_m)
+/// What left the quasi-static path first at a snap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Snapped {
+    /// The object, sideways across the pull.
+    Object,
+    /// A phalanx (0-based) of the left (0) or right (1) finger, turning about its joint.
+    Phalanx {
+        /// 0 for the left finger, 1 for the right.
+        finger: usize,
+        /// The phalanx, proximal 0.
+        phalanx: usize,
+    },
+}
+
+impl std::fmt::Display for Snapped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Snapped::Object => write!(f, "the object (sideways)"),
+            Snapped::Phalanx { finger, phalanx } => {
+                write!(f, "phalanx {}{}", ["L", "R"][*finger], phalanx + 1)
+            }
+        }
+    }
+}
+
+/// How far a phalanx must turn between two samples to count as snapping (rad): 5°, more than
+/// the ringing of a soft finger mode (a free phalanx between two touching ones rings by up to
+/// ±2° at ~10 Hz about its static pose), less than the first sample of a snap onto a stop.
+pub const SNAP_TURN_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// The first sample pair where a body leaves the quasi-static path: the object moves across the
+/// pull more than `snap_dv_du` times as far as the carriage, or a phalanx turns by more than
+/// [`SNAP_TURN_RAD`] with its far end moving more than `snap_dv_du` times as far as the carriage
+/// (|Δφ_j| l_j, φ_j its absolute angle). Returns the pair's first travel (m) and
+/// the body. A finger that snaps onto a stop or into a configuration the static model does not
+/// have (the object on a phalanx's back or end) moves this fast while the object has not yet
+/// moved; its contact impulses are not the quasi-static force.
+fn snap_at(samples: &[RigSample], snap_dv_du: f64, lengths_m: &[f64]) -> Option<(f64, Snapped)> {
+    samples.windows(2).find_map(|w| {
+        let du = w[1].u_m - w[0].u_m;
+        if du <= 0.0 {
+            return None;
+        }
+        if ((w[1].v_m - w[0].v_m) / du).abs() > snap_dv_du {
+            return Some((w[0].u_m, Snapped::Object));
+        }
+        for finger in 0..2 {
+            let (a, b) = (&w[0].angles_rad[finger], &w[1].angles_rad[finger]);
+            let mut d_phi = 0.0;
+            for (phalanx, ((x, y), l)) in a.iter().zip(b).zip(lengths_m).enumerate() {
+                d_phi += y - x;
+                if d_phi.abs() > SNAP_TURN_RAD && (d_phi * l / du).abs() > snap_dv_du {
+                    return Some((w[0].u_m, Snapped::Phalanx { finger, phalanx }));
+                }
+            }
+        }
+        None
+    })
 }
 
 /// How long the one-finger rig's linear motor takes to reach its speed (s), at constant
@@ -858,10 +913,15 @@ impl PullLog {
     /// A blow-up while pulled: the pull ends at the release when every contact was already
     /// lost (the freed fingers misbehave, the measurement is over), or as
     /// [`RigEnd::BlowUpAfterSnap`] when the object has already snapped; otherwise the error.
-    fn blown_up(&mut self, e: RigError, spec: &RigSpec) -> Result<RigEnd, RigError> {
+    fn blown_up(
+        &mut self,
+        e: RigError,
+        spec: &RigSpec,
+        lengths_m: &[f64],
+    ) -> Result<RigEnd, RigError> {
         let end = if self.released_at.is_some() {
             RigEnd::Released
-        } else if snap_at(&self.samples, spec.snap_dv_du).is_some() {
+        } else if snap_at(&self.samples, spec.snap_dv_du, lengths_m).is_some() {
             RigEnd::BlowUpAfterSnap
         } else {
             return Err(e);
@@ -875,8 +935,9 @@ impl PullLog {
     fn finish(&mut self, run: &Run, end: RigEnd) -> RigRun {
         let released_at = self.released_at;
         let snap_dv_du = run.spec.snap_dv_du;
-        let u_snap_m =
-            snap_at(&self.samples, snap_dv_du).filter(|&u| released_at.is_none_or(|r| u < r));
+        let snap = snap_at(&self.samples, snap_dv_du, &run.setup.hand.phalanx_lengths_m)
+            .filter(|&(u, _)| released_at.is_none_or(|r| u < r));
+        let u_snap_m = snap.map(|(u, _)| u);
         let quasi_static_end = u_snap_m.or(released_at).unwrap_or(f64::INFINITY);
         let (u_peak, f_h) = peak(
             self.samples
@@ -896,6 +957,7 @@ impl PullLog {
             end,
             u_release_m: released_at,
             u_snap_m,
+            snapped: snap.map(|(_, body)| body),
             f_h_n: f_h,
             u_peak_m: u_peak,
             steps: run.steps,
