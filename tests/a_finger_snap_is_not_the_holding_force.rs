@@ -3,7 +3,8 @@
 //! times the quasi-static force. That impulse is not F_h: the swinging phalanx is a snap, and the
 //! rig's curve ends there. Random hand 27 of the campaign seeded 42 (two phalanges, the rig's own
 //! finger) at 30°: R1 is lost at 7.90 mm, R2 swings from 132° onto its 170° stop, and the load
-//! cell reads 11.5 N against the quasi-static peak of 2.73 N.
+//! cell reads a contact impulse at the swing (11.5 N at 32 solver iterations) against the
+//! quasi-static peak of 2.73 N.
 
 use handrig::campaign::random_hand;
 use handrig::pulltest::{PullRequest, PullTest, RerunOutput};
@@ -38,7 +39,16 @@ fn a_phalanx_swinging_onto_its_stop_ends_the_curve_before_its_impulse() {
         snap_m * 1e3,
         static_end_m * 1e3
     );
-    assert!(r.rig.u_peak_m < snap_m);
+    // F_h is the curve's smooth maximum, not a value at its end: before the phalanx's swing
+    // counted as a snap, the largest force lay at the end (7.85 mm, 3.22 N), where the swing
+    // began.
+    let u_static_peak_m = r.static_curve.u_peak_refined_m;
+    assert!(
+        (r.rig.u_peak_m - u_static_peak_m).abs() < 0.5e-3,
+        "the rig's peak at {:.3} mm, the static one at {:.3} mm",
+        r.rig.u_peak_m * 1e3,
+        u_static_peak_m * 1e3
+    );
     // The rig's load cell here is still a few per cent off the static curve (the solver's
     // iterations); the snap's impulse would be four times the static F_h.
     assert!(

@@ -63,6 +63,17 @@ fn most_pulls_complete_against_the_rigs_own_finger() {
     let report = campaign(StaticFinger::Rig);
     let c = report.counts();
     assert!(c.pulls > 0, "no hand was pulled:\n{}", report.summary());
+    // The CSV a campaign writes reads back with a CSV reader: one row per pull, every row of
+    // the header's width (a stop list such as `L4min,R4min` is quoted).
+    let csv = report.csv();
+    let mut reader = csv::Reader::from_reader(csv.as_bytes());
+    let width = reader.headers().expect("a header").len();
+    let rows: Vec<_> = reader
+        .records()
+        .map(|r| r.unwrap_or_else(|e| panic!("{e}\n{csv}")))
+        .collect();
+    assert_eq!(rows.len(), report.pulls().count());
+    assert!(rows.iter().all(|r| r.len() == width), "{csv}");
     assert_eq!(c.grasp_blow_ups, 0, "{}", report.summary());
     assert!(
         c.completed as f64 >= 0.8 * c.pulls as f64,

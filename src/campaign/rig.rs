@@ -322,13 +322,34 @@ impl RigCampaignReport {
     }
 
     /// Every pull as a CSV row: hand, N, W, outcome, both F_h and where, the error, RMS, both
-    /// ends, the static peak's contacts and the failed checks; a header first.
+    /// ends, the static peak's contacts and the failed checks; a header first. Fields are quoted
+    /// where they need it (a stop list has commas).
     pub fn csv(&self) -> String {
-        let mut s = String::from(
-            "hand,phalanges,angle_deg,outcome,f_h_rig_n,f_h_static_n,f_h_error_pct,u_peak_rig_mm,u_peak_static_mm,rms_pct,end_static,end_rig,static_peak,step_halvings,failed\n",
-        );
+        let mut w = csv::Writer::from_writer(Vec::new());
+        let _ = w.write_record([
+            "hand",
+            "phalanges",
+            "angle_deg",
+            "outcome",
+            "f_h_rig_n",
+            "f_h_static_n",
+            "f_h_error_pct",
+            "u_peak_rig_mm",
+            "u_peak_static_mm",
+            "rms_pct",
+            "end_static",
+            "end_rig",
+            "static_peak",
+            "step_halvings",
+            "failed",
+        ]);
         for (h, d) in self.pulls() {
-            let _ = match &d.outcome {
+            let mut row = vec![
+                h.name.clone(),
+                h.phalanges.to_string(),
+                d.angle_deg.to_string(),
+            ];
+            match &d.outcome {
                 RigOutcome::Completed {
                     agrees,
                     failed,
@@ -338,40 +359,33 @@ impl RigCampaignReport {
                     step_halvings,
                     u_peak_m,
                     static_peak,
-                } => writeln!(
-                    s,
-                    "{},{},{},{},{:.6},{:.6},{:.4},{:.3},{:.3},{:.4},{},{},{},{},\"{}\"",
-                    h.name,
-                    h.phalanges,
-                    d.angle_deg,
-                    if *agrees { "agrees" } else { "differs" },
-                    f_h_n.0,
-                    f_h_n.1,
-                    100.0 * (f_h_n.0 - f_h_n.1) / f_h_n.1,
-                    1e3 * u_peak_m.0,
-                    1e3 * u_peak_m.1,
-                    100.0 * rms_rel,
-                    ends.0,
-                    ends.1,
-                    static_peak,
-                    step_halvings,
+                } => row.extend([
+                    if *agrees { "agrees" } else { "differs" }.to_string(),
+                    format!("{:.6}", f_h_n.0),
+                    format!("{:.6}", f_h_n.1),
+                    format!("{:.4}", 100.0 * (f_h_n.0 - f_h_n.1) / f_h_n.1),
+                    format!("{:.3}", 1e3 * u_peak_m.0),
+                    format!("{:.3}", 1e3 * u_peak_m.1),
+                    format!("{:.4}", 100.0 * rms_rel),
+                    ends.0.clone(),
+                    ends.1.clone(),
+                    static_peak.clone(),
+                    step_halvings.to_string(),
                     failed
                         .iter()
                         .map(|f| format!("{:?}", f.0))
                         .collect::<Vec<_>>()
-                        .join(" ")
-                ),
-                RigOutcome::Failed { kind, message } => writeln!(
-                    s,
-                    "{},{},{},{kind:?},,,,,,,,,,,\"{}\"",
-                    h.name,
-                    h.phalanges,
-                    d.angle_deg,
-                    message.replace('"', "'")
-                ),
-            };
+                        .join(" "),
+                ]),
+                RigOutcome::Failed { kind, message } => {
+                    row.push(format!("{kind:?}"));
+                    row.extend(std::iter::repeat_n(String::new(), 10));
+                    row.push(message.clone());
+                }
+            }
+            let _ = w.write_record(&row);
         }
-        s
+        String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
     }
 
     /// The figures, the failed checks by name, the failures and the worst F_h, for people.
