@@ -59,20 +59,31 @@ impl From<&HoldCurve> for Curve {
 
 impl From<&RigRun> for Curve {
     /// A rig run's load-cell curve, up to the end of its quasi-static part (the snap or the
-    /// release; the recording keeps the rest).
+    /// release; the recording keeps the rest). It starts, as the static curve does, with the
+    /// settled grasp at u = 0, where the carriage is attached at the object's equilibrium and
+    /// the load cell reads nothing yet: a contact the first sample no longer has (the palm,
+    /// left at once by a pull away from it) is then a change at the start, as in the static
+    /// curve.
     fn from(r: &RigRun) -> Curve {
         let end = r.quasi_static_end_m();
+        let start = CurvePoint {
+            u_m: 0.0,
+            force_n: 0.0,
+            contacts: Some(r.grasp_contacts),
+        };
         Curve {
             source: format!("rig, W = {:.1}°", r.angle_rad.to_degrees()),
-            points: r
-                .samples
-                .iter()
-                .take_while(|s| s.u_m <= end)
-                .map(|s| CurvePoint {
-                    u_m: s.u_m,
-                    force_n: s.force_u_n,
-                    contacts: Some(s.contacts()),
-                })
+            points: std::iter::once(start)
+                .chain(
+                    r.samples
+                        .iter()
+                        .take_while(|s| s.u_m <= end)
+                        .map(|s| CurvePoint {
+                            u_m: s.u_m,
+                            force_n: s.force_u_n,
+                            contacts: Some(s.contacts()),
+                        }),
+                )
                 .collect(),
             end_reason: Some(r.end_reason()),
         }

@@ -81,6 +81,8 @@ pub struct Touch {
     pub taut_n: f64,
     /// The slack cables.
     pub slack: [bool; 2],
+    /// Whether the palm pushes on the object, with the phalanges' thresholds.
+    pub palm: bool,
 }
 
 impl Touch {
@@ -95,6 +97,7 @@ impl Touch {
             stops: [Stops::NONE; 2],
             taut_n: 0.0,
             slack: [false; 2],
+            palm: false,
         }
     }
 
@@ -147,6 +150,11 @@ impl Touch {
                 };
             }
         }
+    }
+
+    /// Update the palm's flag from its force on the object (N), with the phalanges' hysteresis.
+    pub fn update_palm(&mut self, force_n: f64) {
+        self.palm = force_n > if self.palm { self.off_n } else { self.on_n };
     }
 
     /// The touching phalanges, the joints on stops and the slack cables; `palm` when the palm

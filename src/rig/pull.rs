@@ -628,7 +628,9 @@ impl<'a> Run<'a> {
         let a0 = [self.rig.angles(0), self.rig.angles(1)];
         let t0 = [self.rig.drive().tension_n(0), self.rig.drive().tension_n(1)];
         touch.update_joints([&a0[0], &a0[1]], &joint_limits(self.setup.hand), t0);
-        let contacts = touch.contacts(palm0.norm() > 0.0);
+        // The grasp's palm as its label has it (any push); from then on with the hysteresis.
+        touch.palm = palm0.norm() > 0.0;
+        let contacts = touch.contacts(touch.palm);
         (touch, contacts)
     }
 
@@ -840,14 +842,15 @@ impl PullLog {
         palm_force_n: f64,
     ) -> RigSample {
         let obj = rig.object_position();
-        let before = self.a.touch.contacts(false);
+        let before = self.a.touch.contacts(self.a.touch.palm);
         let tensions = [rig.drive().tension_n(0), rig.drive().tension_n(1)];
         let angles = [rig.angles(0), rig.angles(1)];
         self.a.touch.update(&contacts);
+        self.a.touch.update_palm(palm_force_n);
         self.a
             .touch
             .update_joints([&angles[0], &angles[1]], &self.limits, tensions);
-        let after = self.a.touch.contacts(false);
+        let after = self.a.touch.contacts(self.a.touch.palm);
         if before != after {
             self.events.push(ContactEvent {
                 u_m: mean.u_m,
