@@ -74,6 +74,17 @@ impl RerunOutput {
     }
 }
 
+impl PullRequest {
+    /// The defaults with nothing recorded: no MCAP, no Rerun file (campaigns, tests).
+    pub fn unrecorded() -> PullRequest {
+        PullRequest {
+            out_dir: None,
+            rerun: RerunOutput::None,
+            ..PullRequest::default()
+        }
+    }
+}
+
 impl Default for PullRequest {
     /// The scenario's directions and contact model, recordings into `recordings/`, default
     /// tolerances, a Rerun file when the feature is on, no stop flag, silent.

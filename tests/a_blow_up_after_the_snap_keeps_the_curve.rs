@@ -23,7 +23,7 @@ fn the_curve_up_to_a_blow_up_after_the_snap_is_kept() {
     );
     let run = run_pull(&setup, &s.rig, &mut NoSink).expect("the pull ends, not an error");
     assert_eq!(run.end, RigEnd::BlowUpAfterSnap);
-    let snap = run.u_snap_m.expect("the object snapped");
+    let snap = run.snap.expect("the object snapped").u_m;
     assert!(run.u_peak_m <= snap, "{} > {}", run.u_peak_m, snap);
     let last = run.samples.last().unwrap().u_m;
     assert!(last > snap && last < s.pull.max_travel_m, "{last}");

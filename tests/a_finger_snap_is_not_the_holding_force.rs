@@ -6,31 +6,26 @@
 //! cell reads a contact impulse at the swing (11.5 N at 32 solver iterations) against the
 //! quasi-static peak of 2.73 N.
 
-use handrig::campaign::random_hand;
-use handrig::pulltest::{PullRequest, PullTest, RerunOutput};
+use handrig::campaign::{random_hand, StaticFinger};
+use handrig::pulltest::{PullRequest, PullTest};
 use handrig::rig::Snapped;
 
 #[test]
 fn a_phalanx_swinging_onto_its_stop_ends_the_curve_before_its_impulse() {
-    let mut s = random_hand(42, 27).scenario(false).unwrap();
-    s.hand.fingertip_corner = true;
-    s.hand.finite_phalanges = true;
-    let request = PullRequest {
-        out_dir: None,
-        rerun: RerunOutput::None,
-        ..PullRequest::default()
-    };
+    let s = StaticFinger::Rig.scenario_of(&random_hand(42, 27)).unwrap();
+    let request = PullRequest::unrecorded();
     let test = PullTest::new(&s, &request).unwrap();
     let r = test.direction(30.0).unwrap();
     let static_end_m = r.static_curve.u_end_m;
     let static_f_h = r.static_curve.f_h_refined_n;
-    let snap_m = r.rig.u_snap_m.expect("the rig snaps");
+    let snap = r.rig.snap.expect("the rig snaps");
+    let snap_m = snap.u_m;
     assert_eq!(
-        r.rig.snapped,
-        Some(Snapped::Phalanx {
+        snap.what,
+        Snapped::Phalanx {
             finger: 1,
             phalanx: 1
-        }),
+        },
         "what snapped first"
     );
     assert!(

@@ -5,20 +5,14 @@
 //! before, the rig's curve began with its first sample, already off the palm, and the gate
 //! failed on a missing kink alone (F_h 0.10 %, RMS 0.25 %).
 
-use handrig::campaign::random_hand;
+use handrig::campaign::{random_hand, StaticFinger};
 use handrig::curve::Feature;
-use handrig::pulltest::{PullRequest, PullTest, RerunOutput};
+use handrig::pulltest::{PullRequest, PullTest};
 
 #[test]
 fn the_palm_lost_at_the_start_is_a_kink_of_both_curves() {
-    let mut s = random_hand(42, 9).scenario(false).unwrap();
-    s.hand.fingertip_corner = true;
-    s.hand.finite_phalanges = true;
-    let request = PullRequest {
-        out_dir: None,
-        rerun: RerunOutput::None,
-        ..PullRequest::default()
-    };
+    let s = StaticFinger::Rig.scenario_of(&random_hand(42, 9)).unwrap();
+    let request = PullRequest::unrecorded();
     let test = PullTest::new(&s, &request).unwrap();
     let r = test.direction(90.0).unwrap();
     assert!(r.rig.grasp_contacts.palm, "the grasp rests on the palm");

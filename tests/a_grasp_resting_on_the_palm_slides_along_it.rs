@@ -6,7 +6,7 @@
 //! 1.401 N at 23.6 mm).
 
 use handrig::curve::{Feature, Tolerances};
-use handrig::pulltest::{PullResult, RerunOutput};
+use handrig::pulltest::PullResult;
 use handrig::{run_pull_test, ContactModel, Curve, PullRequest, Scenario};
 
 /// A two-phalanx hand whose 65 mm object rests on the palm in the static grasp (`L2/R2/P`).
@@ -34,10 +34,8 @@ fn pull_at_30_deg() -> (Scenario, PullResult) {
     assert_eq!(s.rig.contact_model, ContactModel::RollingDiscs);
     let req = PullRequest {
         directions_deg: Some(vec![30.0]),
-        out_dir: None,
         tolerances: Tolerances::default(),
-        rerun: RerunOutput::None,
-        ..PullRequest::default()
+        ..PullRequest::unrecorded()
     };
     let mut report = run_pull_test(&s, &req).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(report.runs.len(), 1);

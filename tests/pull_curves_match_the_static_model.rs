@@ -5,7 +5,7 @@
 //! at 90° the sign change of the force within 2 mm.
 
 use handrig::curve::Tolerances;
-use handrig::pulltest::{run_pull_test, PullReport, PullRequest, RerunOutput};
+use handrig::pulltest::{run_pull_test, PullReport, PullRequest};
 use handrig::ContactModel;
 use handrig::Scenario;
 use std::path::Path;
@@ -15,11 +15,9 @@ fn pull(file: &str, model: ContactModel) -> PullReport {
     s.rig.contact_model = model;
     let req = PullRequest {
         directions_deg: Some(vec![30.0, 60.0, 90.0]),
-        out_dir: None,
         force: false,
         tolerances: Tolerances::default(),
-        rerun: RerunOutput::None,
-        ..PullRequest::default()
+        ..PullRequest::unrecorded()
     };
     run_pull_test(&s, &req).unwrap_or_else(|e| panic!("{e}"))
 }

@@ -3,7 +3,7 @@
 //! the rig what its comment promises: the springs' weaker or stronger hold, the stop events, the
 //! tension law, the locked actuator's far stronger hold.
 
-use handrig::pulltest::{run_pull_test, PullReport, PullRequest, RerunOutput};
+use handrig::pulltest::{run_pull_test, PullReport, PullRequest};
 use handrig::{Actuation, Scenario};
 use std::path::Path;
 
@@ -11,9 +11,7 @@ fn pull(name: &str) -> PullReport {
     let s = Scenario::from_file(Path::new(&format!("scenarios/{name}.toml"))).unwrap();
     let req = PullRequest {
         directions_deg: Some(vec![30.0, 60.0, 90.0]),
-        out_dir: None,
-        rerun: RerunOutput::None,
-        ..PullRequest::default()
+        ..PullRequest::unrecorded()
     };
     run_pull_test(&s, &req).unwrap_or_else(|e| panic!("{name}: {e}"))
 }

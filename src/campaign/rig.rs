@@ -8,7 +8,8 @@
 use super::check::CAMPAIGN_DIRECTIONS_DEG;
 use super::hands::RandomHand;
 use crate::curve::Feature;
-use crate::pulltest::{PullError, PullRequest, PullTest, RerunOutput};
+use crate::model::{Scenario, ScenarioError};
+use crate::pulltest::{PullError, PullRequest, PullTest};
 use crate::rig::RigError;
 use rayon::prelude::*;
 use std::fmt::Write as _;
@@ -35,6 +36,16 @@ impl StaticFinger {
             StaticFinger::Paper => "the paper's finger (contact ends at the tip, infinite lines)",
             StaticFinger::Rig => "the rig's finger (square tip corner, finite phalanges)",
         }
+    }
+
+    /// `h`'s scenario with its default stops, its static model of this finger.
+    pub fn scenario_of(self, h: &RandomHand) -> Result<Scenario, ScenarioError> {
+        let mut s = h.scenario(false)?;
+        if self == StaticFinger::Rig {
+            s.hand.fingertip_corner = true;
+            s.hand.finite_phalanges = true;
+        }
+        Ok(s)
     }
 }
 
@@ -162,24 +173,14 @@ pub fn pull_hand(h: &RandomHand, finger: StaticFinger) -> RigHandCheck {
         skipped: None,
         directions: Vec::new(),
     };
-    let scenario = match h.scenario(false) {
-        Ok(mut s) => {
-            if finger == StaticFinger::Rig {
-                s.hand.fingertip_corner = true;
-                s.hand.finite_phalanges = true;
-            }
-            s
-        }
+    let scenario = match finger.scenario_of(h) {
+        Ok(s) => s,
         Err(e) => {
             out.skipped = Some(e.to_string());
             return out;
         }
     };
-    let request = PullRequest {
-        out_dir: None,
-        rerun: RerunOutput::None,
-        ..PullRequest::default()
-    };
+    let request = PullRequest::unrecorded();
     let test = match PullTest::new(&scenario, &request) {
         Ok(t) => t,
         Err(e) => {
@@ -219,6 +220,25 @@ pub fn pull_hand(h: &RandomHand, finger: StaticFinger) -> RigHandCheck {
     }
     out
 }
+
+/// The columns of [`RigCampaignReport::csv`].
+pub const CAMPAIGN_CSV_HEADER: [&str; 15] = [
+    "hand",
+    "phalanges",
+    "angle_deg",
+    "outcome",
+    "f_h_rig_n",
+    "f_h_static_n",
+    "f_h_error_pct",
+    "u_peak_rig_mm",
+    "u_peak_static_mm",
+    "rms_pct",
+    "end_static",
+    "end_rig",
+    "static_peak",
+    "step_halvings",
+    "failed",
+];
 
 /// The pulls of many hands and their figures.
 #[derive(Clone, Debug)]
@@ -321,29 +341,13 @@ impl RigCampaignReport {
         out
     }
 
-    /// Every pull as a CSV row: hand, N, W, outcome, both F_h and where, the error, RMS, both
-    /// ends, the static peak's contacts and the failed checks; a header first. Fields are quoted
+    /// Every pull as a CSV row ([`CAMPAIGN_CSV_HEADER`]): hand, N, W, outcome, both F_h and
+    /// where, the error, RMS, both ends, the static peak's contacts and the failed checks; a
+    /// failed pull's numbers are empty and its message is the last field. Fields are quoted
     /// where they need it (a stop list has commas).
     pub fn csv(&self) -> String {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        let _ = w.write_record([
-            "hand",
-            "phalanges",
-            "angle_deg",
-            "outcome",
-            "f_h_rig_n",
-            "f_h_static_n",
-            "f_h_error_pct",
-            "u_peak_rig_mm",
-            "u_peak_static_mm",
-            "rms_pct",
-            "end_static",
-            "end_rig",
-            "static_peak",
-            "step_halvings",
-            "failed",
-        ]);
-        for (h, d) in self.pulls() {
+        let header = std::iter::once(CAMPAIGN_CSV_HEADER.map(String::from).to_vec());
+        let rows = self.pulls().map(|(h, d)| {
             let mut row = vec![
                 h.name.clone(),
                 h.phalanges.to_string(),
@@ -379,13 +383,14 @@ impl RigCampaignReport {
                 ]),
                 RigOutcome::Failed { kind, message } => {
                     row.push(format!("{kind:?}"));
-                    row.extend(std::iter::repeat_n(String::new(), 10));
+                    row.resize(CAMPAIGN_CSV_HEADER.len() - 1, String::new());
                     row.push(message.clone());
                 }
             }
-            let _ = w.write_record(&row);
-        }
-        String::from_utf8(w.into_inner().unwrap_or_default()).unwrap_or_default()
+            row
+        });
+        let text = crate::record::csv_text(header.chain(rows)).unwrap_or_default();
+        String::from_utf8(text).unwrap_or_default()
     }
 
     /// The figures, the failed checks by name, the failures and the worst F_h, for people.

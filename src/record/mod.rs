@@ -312,3 +312,14 @@ pub fn publish(tmp: &Path, target: &Path, force: bool) -> Result<PathBuf, Record
         source: std::io::Error::other("no free file name"),
     })
 }
+
+/// CSV records as text, in the csv crate's default dialect (fields quoted where they need it).
+pub(crate) fn csv_text(
+    records: impl IntoIterator<Item = Vec<String>>,
+) -> Result<Vec<u8>, csv::Error> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in records {
+        w.write_record(r)?;
+    }
+    w.into_inner().map_err(|e| e.into_error().into())
+}

@@ -23,8 +23,8 @@ impl PullReport {
                         "f_h_n": r.rig.f_h_n,
                         "u_peak_mm": mm(r.rig.u_peak_m),
                         "u_release_mm": r.rig.u_release_m.map(mm),
-                        "u_snap_mm": r.rig.u_snap_m.map(mm),
-                        "snapped": r.rig.snapped.map(|s| s.to_string()),
+                        "u_snap_mm": r.rig.snap.map(|s| mm(s.u_m)),
+                        "snapped": r.rig.snap.map(|s| s.what.to_string()),
                         "end": r.rig.end_reason(),
                         "pull_end": r.rig.end,
                         "contact_model": self.scenario.rig.contact_model,
@@ -174,12 +174,13 @@ impl PullReport {
             );
         }
         for r in &self.runs {
-            if let (Some(u), Some(what)) = (r.rig.u_snap_m, r.rig.snapped) {
+            if let Some(snap) = r.rig.snap {
                 let _ = writeln!(
                     s,
-                    "W = {:.1}°: snap of {what} at u = {:.2} mm: the rig's curve ends there",
+                    "W = {:.1}°: snap of {} at u = {:.2} mm: the rig's curve ends there",
                     r.angle_deg,
-                    u * 1e3
+                    snap.what,
+                    mm(snap.u_m)
                 );
             }
         }

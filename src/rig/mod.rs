@@ -49,8 +49,8 @@ pub use build::{BodyPose, PhalanxContact, RigWorld, MAX_RIG_PHALANGES};
 pub use daq::{Daq, DaqMean, Touch};
 pub use drive::{held_cable_tension_n, Drive};
 pub use pull::{
-    run_pull, settle_grasp, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, Snapped,
-    SNAP_REASON, SNAP_TURN_RAD,
+    run_pull, settle_grasp, NoSink, PullSetup, RigEnd, RigRun, RigSample, SampleSink, Snap,
+    Snapped, SNAP_REASON, SNAP_TURN_RAD,
 };
 pub use repeat::{Draws, LoadCellNoise, Perturbation};
 

@@ -72,14 +72,15 @@ impl RigRun {
     /// Where the quasi-static part of the pull ends: the snap, or the release, or the last
     /// sample (m).
     pub fn quasi_static_end_m(&self) -> f64 {
-        self.u_snap_m
+        self.snap
+            .map(|s| s.u_m)
             .or(self.u_release_m)
             .unwrap_or_else(|| self.samples.last().map_or(0.0, |s| s.u_m))
     }
 
     /// Why the quasi-static part ended: "snap", or the pull's end ("released", "max_travel").
     pub fn end_reason(&self) -> String {
-        if self.u_snap_m.is_some() {
+        if self.snap.is_some() {
             SNAP_REASON.to_string()
         } else {
             self.end.to_string()
@@ -99,7 +100,7 @@ pub enum RigEnd {
     /// The maximum travel was reached with contact remaining.
     MaxTravel,
     /// The simulation blew up after the object had snapped out of its quasi-static equilibrium
-    /// ([`RigRun::u_snap_m`]): the curve up to the blow-up is kept, F_h is taken before the snap.
+    /// ([`RigRun::snap`]): the curve up to the blow-up is kept, F_h is taken before the snap.
     BlowUpAfterSnap,
 }
 
@@ -132,12 +133,10 @@ pub struct RigRun {
     pub end: RigEnd,
     /// Travel at which every contact was lost (m).
     pub u_release_m: Option<f64>,
-    /// Travel at which the object or a phalanx snapped out of its quasi-static path (moved
-    /// more than [`RigSpec::snap_dv_du`] times as fast as the carriage), if it did before the
-    /// release (m).
-    pub u_snap_m: Option<f64>,
-    /// What snapped first, with [`RigRun::u_snap_m`].
-    pub snapped: Option<Snapped>,
+    /// Where and what snapped out of its quasi-static path first (moved more than
+    /// [`RigSpec::snap_dv_du`] times as fast as the carriage), if anything did before the
+    /// release.
+    pub snap: Option<Snap>,
     /// Largest load-cell force over the quasi-static part of the pull (up to the snap or the
     /// release) and where (N, m).
     pub f_h_n: f64,
@@ -663,9 +662,7 @@ impl<'a> Run<'a> {
                     || self.rig.non_finite().is_some()
                 {
                     if let Err(e) = self.watch.check(&self.rig, t_run, u_cmd, 0.0) {
-                        return log
-                            .blown_up(e, self.spec, &self.setup.hand.phalanx_lengths_m)
-                            .map(|end| (end, log));
+                        return log.blown_up(e, self.spec).map(|end| (end, log));
                     }
                 }
                 continue;
@@ -675,9 +672,7 @@ impl<'a> Run<'a> {
             let (contacts, palm) = self.rig.contacts();
             let penetration = max_penetration(&contacts);
             if let Err(e) = self.watch.check(&self.rig, t_run, u_cmd, penetration) {
-                return log
-                    .blown_up(e, self.spec, &self.setup.hand.phalanx_lengths_m)
-                    .map(|end| (end, log));
+                return log.blown_up(e, self.spec).map(|end| (end, log));
             }
             let Some(mut mean) = daq.take() else { continue };
             if let Some((sd_n, draws)) = &mut self.noise {
@@ -692,6 +687,16 @@ impl<'a> Run<'a> {
             }
         }
     }
+}
+
+/// A snap: the travel of the first sample pair where a body left its quasi-static path, and
+/// which body ([`snap_at`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Snap {
+    /// The pair's first travel (m).
+    pub u_m: f64,
+    /// What moved.
+    pub what: Snapped,
 }
 
 /// What left the quasi-static path first at a snap.
@@ -727,18 +732,23 @@ pub const SNAP_TURN_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
 /// The first sample pair where a body leaves the quasi-static path: the object moves across the
 /// pull more than `snap_dv_du` times as far as the carriage, or a phalanx turns by more than
 /// [`SNAP_TURN_RAD`] with its far end moving more than `snap_dv_du` times as far as the carriage
-/// (|Δφ_j| l_j, φ_j its absolute angle). Returns the pair's first travel (m) and
-/// the body. A finger that snaps onto a stop or into a configuration the static model does not
+/// (|Δφ_j| l_j, φ_j its absolute angle). A finger that snaps onto a stop or into a configuration the static model does not
 /// have (the object on a phalanx's back or end) moves this fast while the object has not yet
 /// moved; its contact impulses are not the quasi-static force.
-fn snap_at(samples: &[RigSample], snap_dv_du: f64, lengths_m: &[f64]) -> Option<(f64, Snapped)> {
+fn snap_at(samples: &[RigSample], snap_dv_du: f64, lengths_m: &[f64]) -> Option<Snap> {
     samples.windows(2).find_map(|w| {
         let du = w[1].u_m - w[0].u_m;
         if du <= 0.0 {
             return None;
         }
+        let at = |what| {
+            Some(Snap {
+                u_m: w[0].u_m,
+                what,
+            })
+        };
         if ((w[1].v_m - w[0].v_m) / du).abs() > snap_dv_du {
-            return Some((w[0].u_m, Snapped::Object));
+            return at(Snapped::Object);
         }
         for finger in 0..2 {
             let (a, b) = (&w[0].angles_rad[finger], &w[1].angles_rad[finger]);
@@ -746,7 +756,7 @@ fn snap_at(samples: &[RigSample], snap_dv_du: f64, lengths_m: &[f64]) -> Option<
             for (phalanx, ((x, y), l)) in a.iter().zip(b).zip(lengths_m).enumerate() {
                 d_phi += y - x;
                 if d_phi.abs() > SNAP_TURN_RAD && (d_phi * l / du).abs() > snap_dv_du {
-                    return Some((w[0].u_m, Snapped::Phalanx { finger, phalanx }));
+                    return at(Snapped::Phalanx { finger, phalanx });
                 }
             }
         }
@@ -786,6 +796,8 @@ pub(super) struct PullLog {
     shown: u64,
     /// `[min, max]` of each joint (rad).
     limits: Vec<[f64; 2]>,
+    /// The phalanges' lengths (m), for [`snap_at`].
+    lengths_m: Vec<f64>,
 }
 
 /// `[min, max]` of each of the hand's joints (rad).
@@ -815,6 +827,7 @@ impl PullLog {
             released_at: None,
             pull_steps: 0,
             limits: joint_limits(setup.hand),
+            lengths_m: setup.hand.phalanx_lengths_m.clone(),
             task,
             shown: 0,
         }
@@ -916,15 +929,10 @@ impl PullLog {
     /// A blow-up while pulled: the pull ends at the release when every contact was already
     /// lost (the freed fingers misbehave, the measurement is over), or as
     /// [`RigEnd::BlowUpAfterSnap`] when the object has already snapped; otherwise the error.
-    fn blown_up(
-        &mut self,
-        e: RigError,
-        spec: &RigSpec,
-        lengths_m: &[f64],
-    ) -> Result<RigEnd, RigError> {
+    fn blown_up(&mut self, e: RigError, spec: &RigSpec) -> Result<RigEnd, RigError> {
         let end = if self.released_at.is_some() {
             RigEnd::Released
-        } else if snap_at(&self.samples, spec.snap_dv_du, lengths_m).is_some() {
+        } else if snap_at(&self.samples, spec.snap_dv_du, &self.lengths_m).is_some() {
             RigEnd::BlowUpAfterSnap
         } else {
             return Err(e);
@@ -938,10 +946,9 @@ impl PullLog {
     fn finish(&mut self, run: &Run, end: RigEnd) -> RigRun {
         let released_at = self.released_at;
         let snap_dv_du = run.spec.snap_dv_du;
-        let snap = snap_at(&self.samples, snap_dv_du, &run.setup.hand.phalanx_lengths_m)
-            .filter(|&(u, _)| released_at.is_none_or(|r| u < r));
-        let u_snap_m = snap.map(|(u, _)| u);
-        let quasi_static_end = u_snap_m.or(released_at).unwrap_or(f64::INFINITY);
+        let snap = snap_at(&self.samples, snap_dv_du, &self.lengths_m)
+            .filter(|s| released_at.is_none_or(|r| s.u_m < r));
+        let quasi_static_end = snap.map(|s| s.u_m).or(released_at).unwrap_or(f64::INFINITY);
         let (u_peak, f_h) = peak(
             self.samples
                 .iter()
@@ -959,8 +966,7 @@ impl PullLog {
             events: std::mem::take(&mut self.events),
             end,
             u_release_m: released_at,
-            u_snap_m,
-            snapped: snap.map(|(_, body)| body),
+            snap,
             f_h_n: f_h,
             u_peak_m: u_peak,
             steps: run.steps,

@@ -3,6 +3,7 @@
 
 use super::{DesignResult, Input, Kind, Sweep, SweepError};
 use crate::model::format_angle;
+use crate::record::csv_text;
 use arrow::array::{ArrayRef, BooleanBuilder, Float64Builder, StringBuilder, UInt64Builder};
 use arrow::datatypes::{DataType, Field, Schema};
 use arrow::record_batch::RecordBatch;
@@ -186,15 +187,6 @@ fn batch(
     cols.push(Arc::new(status.finish()));
     cols.push(Arc::new(error.finish()));
     RecordBatch::try_new(schema.clone(), cols).expect("the columns match the schema")
-}
-
-/// CSV records as text, in the csv crate's default dialect.
-fn csv_text(records: impl IntoIterator<Item = Vec<String>>) -> Result<Vec<u8>, csv::Error> {
-    let mut w = csv::Writer::from_writer(Vec::new());
-    for r in records {
-        w.write_record(r)?;
-    }
-    w.into_inner().map_err(|e| e.into_error().into())
 }
 
 /// One CSV record of a result: empty fields for missing numbers.
