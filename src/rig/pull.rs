@@ -690,7 +690,7 @@ impl<'a> Run<'a> {
 }
 
 /// A snap: the travel of the first sample pair where a body left its quasi-static path, and
-/// which body ([`snap_at`]).
+/// which body: the object, across the pull, or a phalanx ([`SNAP_TURN_RAD`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Snap {
     /// The pair's first travel (m).
